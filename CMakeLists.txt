@@ -1,0 +1,95 @@
+cmake_minimum_required(VERSION 3.25)
+project(skipframe VERSION 0.1.0 LANGUAGES C CXX)
+
+# Sources are globbed per layer (CONFIGURE_DEPENDS) so that adding a file to a folder never needs an
+# edit here: every layer folder is one library, every tests/<layer>/ folder is one test binary.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+option(SKIPFRAME_WITH_TORCH "Build the agents, the trainer and the commands that need LibTorch" ON)
+
+# Debian's mujocoConfig.cmake names qhull's include folder, which libmujoco-dev does not pull in;
+# the library and its header are all we need.
+find_library(MUJOCO_LIBRARY NAMES mujoco REQUIRED)
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(PNG REQUIRED)
+find_package(PkgConfig REQUIRED)
+find_package(tomlplusplus REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+find_package(GTest REQUIRED)
+find_package(Threads REQUIRED)
+
+# OSMesa is linked directly and alone: MuJoCo's GL loader prefers EGL whenever libEGL is in the
+# process, which breaks an OSMesa context (docs/architecture.md, "Rendering").
+find_library(OSMESA_LIBRARY NAMES OSMesa REQUIRED)
+find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
+
+execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE SKIPFRAME_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT SKIPFRAME_GIT_COMMIT)
+  set(SKIPFRAME_GIT_COMMIT "unknown")
+endif()
+
+# ---- core: config, seeding, logging, timing, errors (no torch) ----
+file(GLOB SKIPFRAME_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/core/*.cpp)
+add_library(skipframe_core STATIC ${SKIPFRAME_CORE_SOURCES})
+target_include_directories(skipframe_core PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_definitions(skipframe_core PUBLIC
+  SKIPFRAME_VERSION="${PROJECT_VERSION}"
+  SKIPFRAME_GIT_COMMIT="${SKIPFRAME_GIT_COMMIT}"
+  SKIPFRAME_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(skipframe_core PUBLIC fmt::fmt spdlog::spdlog nlohmann_json::nlohmann_json
+  tomlplusplus::tomlplusplus PNG::PNG Threads::Threads)
+
+# ---- envs: physics, renderer, tasks, action repeat (no torch) ----
+file(GLOB_RECURSE SKIPFRAME_ENV_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/envs/*.cpp)
+add_library(skipframe_envs STATIC ${SKIPFRAME_ENV_SOURCES})
+target_include_directories(skipframe_envs PUBLIC ${MUJOCO_INCLUDE_DIR} ${OSMESA_INCLUDE_DIR})
+target_compile_definitions(skipframe_envs PUBLIC SKIPFRAME_MODEL_DIR="${CMAKE_SOURCE_DIR}/envs/models")
+target_link_libraries(skipframe_envs PUBLIC skipframe_core ${MUJOCO_LIBRARY} Eigen3::Eigen ${OSMESA_LIBRARY})
+
+# ---- buffers: frame store, D1/D2 views, batch assembly (no torch) ----
+file(GLOB SKIPFRAME_BUFFER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/buffers/*.cpp)
+if(SKIPFRAME_BUFFER_SOURCES)
+  add_library(skipframe_buffers STATIC ${SKIPFRAME_BUFFER_SOURCES})
+  target_link_libraries(skipframe_buffers PUBLIC skipframe_core PkgConfig::ZSTD PkgConfig::LZ4)
+else()
+  add_library(skipframe_buffers INTERFACE)
+  target_link_libraries(skipframe_buffers INTERFACE skipframe_core)
+endif()
+
+# ---- the command-line program ----
+file(GLOB SKIPFRAME_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/experiments/*.cpp)
+add_executable(skipframe ${SKIPFRAME_CLI_SOURCES})
+target_link_libraries(skipframe PRIVATE skipframe_envs skipframe_buffers CLI11::CLI11)
+
+# ---- tests: one GoogleTest binary per tests/<layer>/ folder ----
+enable_testing()
+include(GoogleTest)
+file(GLOB SKIPFRAME_TEST_DIRS LIST_DIRECTORIES true ${CMAKE_SOURCE_DIR}/tests/*)
+foreach(test_dir ${SKIPFRAME_TEST_DIRS})
+  if(IS_DIRECTORY ${test_dir})
+    get_filename_component(layer ${test_dir} NAME)
+    file(GLOB layer_test_sources CONFIGURE_DEPENDS ${test_dir}/*.cpp)
+    if(layer_test_sources)
+      add_executable(test_${layer} ${layer_test_sources} ${CMAKE_SOURCE_DIR}/tests/test_main.cpp)
+      target_link_libraries(test_${layer} PRIVATE skipframe_envs skipframe_buffers GTest::gtest)
+      target_compile_definitions(test_${layer} PRIVATE SKIPFRAME_BINARY="$<TARGET_FILE:skipframe>")
+      add_dependencies(test_${layer} skipframe)
+      gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
+    endif()
+  endif()
+endforeach()

@@ -1,0 +1,117 @@
+#include "envs/dmc_env.h"
+
+#include <cmath>
+
+#include "core/errors.h"
+#include "envs/task_registry.h"
+
+namespace skipframe {
+
+DmcEnv::DmcEnv(std::unique_ptr<Task> task, const EnvOptions& options)
+    : task_(std::move(task)), physics_(task_->info().model_file), options_(options) {
+  const TaskInfo& info = task_->info();
+  const mjModel* m = physics_.model();
+  spec_.task = info.name;
+  spec_.observation_kind = options.observation_kind;
+  spec_.physics_timestep = m->opt.timestep;
+  // rl/control.py: n_sub_steps = round(control_timestep / timestep), 1 when none is given.
+  spec_.n_sub_steps =
+      info.control_timestep > 0 ? static_cast<int>(std::lround(info.control_timestep / m->opt.timestep)) : 1;
+  spec_.control_timestep = spec_.physics_timestep * spec_.n_sub_steps;
+  spec_.episode_steps = info.episode_steps;
+  spec_.default_action_repeat = info.default_action_repeat;
+  spec_.camera = options.camera.empty() ? info.camera : options.camera;
+  camera_id_ = physics_.id(mjOBJ_CAMERA, spec_.camera);
+  task_->action_bounds(physics_, spec_.action_low, spec_.action_high);
+  spec_.action_dim = static_cast<int>(spec_.action_low.size());
+  std::vector<double> probe;
+  task_->observation(physics_, probe);
+  spec_.state_dim = static_cast<int>(probe.size());
+  if (options.observation_kind == ObservationKind::Pixels) {
+    if (options.image_height < 1 || options.image_width < 1 || options.image_height > 4096 ||
+        options.image_width > 4096) {
+      usage_error("render size {}x{} is out of range: height and width must be in 1..4096",
+                  options.image_height, options.image_width);
+    }
+    spec_.image_height = options.image_height;
+    spec_.image_width = options.image_width;
+  }
+}
+
+TimeStep DmcEnv::reset(std::uint32_t seed) {
+  random_.seed(seed);
+  return reset();
+}
+
+TimeStep DmcEnv::reset() {
+  // rl/control.py Environment.reset: reset_context (mj_resetData + forward without actuation),
+  // initialize_episode, after_reset (forward without actuation), then observe.
+  physics_.reset();
+  task_->initialize_episode(physics_, random_);
+  physics_.forward_without_actuation();
+  step_count_ = 0;
+  episode_running_ = true;
+  TimeStep time_step;
+  time_step.type = StepType::First;
+  observe(time_step, true);
+  return time_step;
+}
+
+void DmcEnv::validate_action(const std::vector<double>& action) const {
+  if (static_cast<int>(action.size()) != spec_.action_dim) {
+    usage_error("{}: action has {} values, the task takes {}", spec_.task, action.size(), spec_.action_dim);
+  }
+  for (std::size_t i = 0; i < action.size(); ++i) {
+    if (!std::isfinite(action[i])) {
+      usage_error("{}: action[{}] = {} is not a finite number", spec_.task, i, action[i]);
+    }
+  }
+}
+
+TimeStep DmcEnv::step(const std::vector<double>& action, bool render) {
+  if (!episode_running_) usage_error("{}: step() called before reset() or after the episode ended", spec_.task);
+  validate_action(action);
+  task_->apply_action(physics_, action);
+  physics_.step(spec_.n_sub_steps);
+  ++step_count_;
+  TimeStep time_step;
+  time_step.reward = task_->reward(physics_);
+  time_step.discount = 1.0;
+  time_step.type = step_count_ >= spec_.episode_steps ? StepType::Last : StepType::Mid;
+  if (time_step.last()) episode_running_ = false;
+  observe(time_step, render);
+  return time_step;
+}
+
+void DmcEnv::observe(TimeStep& time_step, bool render) {
+  time_step.state.clear();
+  time_step.state.reserve(spec_.state_dim);
+  task_->observation(physics_, time_step.state);
+  if (render && spec_.observation_kind == ObservationKind::Pixels) {
+    time_step.pixels.resize(spec_.frame_bytes());
+    render_into(time_step.pixels.data());
+  }
+}
+
+void DmcEnv::render_into(std::uint8_t* chw_out) {
+  if (!renderer_) {
+    const int height = spec_.image_height > 0 ? spec_.image_height : options_.image_height;
+    const int width = spec_.image_width > 0 ? spec_.image_width : options_.image_width;
+    renderer_ = std::make_unique<OsmesaRenderer>(physics_.model(), width, height, options_.render_quality);
+  }
+  renderer_->render(physics_.model(), physics_.data(), camera_id_, chw_out);
+}
+
+std::vector<std::uint8_t> DmcEnv::render() {
+  const int height = spec_.image_height > 0 ? spec_.image_height : options_.image_height;
+  const int width = spec_.image_width > 0 ? spec_.image_width : options_.image_width;
+  std::vector<std::uint8_t> frame(3u * height * width);
+  render_into(frame.data());
+  return frame;
+}
+
+std::unique_ptr<DmcEnv> make_env(const std::string& task_name, const EnvOptions& options) {
+  return std::make_unique<DmcEnv>(make_task(task_name), options);
+}
+
+}  // namespace skipframe

@@ -1,0 +1,19 @@
+#include "envs/task.h"
+
+namespace skipframe {
+
+void Task::action_bounds(const Physics& physics, std::vector<double>& low, std::vector<double>& high) const {
+  const mjModel* m = physics.model();
+  low.resize(m->nu);
+  high.resize(m->nu);
+  for (int i = 0; i < m->nu; ++i) {
+    low[i] = m->actuator_ctrlrange[2 * i];
+    high[i] = m->actuator_ctrlrange[2 * i + 1];
+  }
+}
+
+void Task::apply_action(Physics& physics, const std::vector<double>& action) const {
+  physics.set_control(action.data());
+}
+
+}  // namespace skipframe

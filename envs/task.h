@@ -1,0 +1,46 @@
+#pragma once
+// A Task is what dm_control calls a suite task: the model it runs on, how an episode starts, what
+// the agent observes and how it is rewarded. DmcEnv turns a Task into an Env.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/random_state.h"
+#include "envs/physics.h"
+
+namespace skipframe {
+
+struct TaskInfo {
+  std::string name;               // e.g. "cheetah-run"
+  std::string model_file;         // relative to envs/models
+  double control_timestep = 0.0;  // seconds per control step; 0 = one physics step
+  int episode_steps = 1000;
+  int default_action_repeat = 4;  // the paper's K for this task
+  std::string camera;             // camera name used for pixels
+  std::string description;        // one line for `skipframe tasks`
+};
+
+class Task {
+ public:
+  virtual ~Task() = default;
+  virtual const TaskInfo& info() const = 0;
+
+  // Randomises the start of an episode, drawing from `random` in dm_control's order. Called after
+  // Physics::reset(); DmcEnv runs forward_without_actuation() afterwards.
+  virtual void initialize_episode(Physics& physics, RandomState& random) = 0;
+
+  // Appends the state observation (dm_control's keys and order, flattened) to `out`.
+  virtual void observation(const Physics& physics, std::vector<double>& out) const = 0;
+
+  // Reward of the state the physics is in after a step.
+  virtual double reward(const Physics& physics) const = 0;
+
+  // Action bounds seen by the agent. Default: the actuators' ctrlrange.
+  virtual void action_bounds(const Physics& physics, std::vector<double>& low, std::vector<double>& high) const;
+
+  // Writes an agent action into ctrl. Default: copied unclipped, as dm_control does. Tasks whose
+  // agent-facing range differs from ctrlrange (reach-duplo) rescale here.
+  virtual void apply_action(Physics& physics, const std::vector<double>& action) const;
+};
+
+}  // namespace skipframe

@@ -1,0 +1,13 @@
+#pragma once
+// Each subcommand of the `skipframe` program lives in its own experiments/command_*.cpp and is
+// registered here. A command reports bad input by throwing UsageError (exit status 2).
+#include <CLI/CLI.hpp>
+
+namespace skipframe {
+
+void add_tasks_command(CLI::App& app);
+void add_env_info_command(CLI::App& app);
+void add_render_command(CLI::App& app);
+void add_bench_env_command(CLI::App& bench);
+
+}  // namespace skipframe
