@@ -79,7 +79,7 @@ target_link_libraries(skipframe PRIVATE skipframe_envs skipframe_buffers CLI11::
 # ---- tests: one GoogleTest binary per tests/<layer>/ folder ----
 enable_testing()
 include(GoogleTest)
-file(GLOB SKIPFRAME_TEST_DIRS LIST_DIRECTORIES true ${CMAKE_SOURCE_DIR}/tests/*)
+file(GLOB SKIPFRAME_TEST_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*)
 foreach(test_dir ${SKIPFRAME_TEST_DIRS})
   if(IS_DIRECTORY ${test_dir})
     get_filename_component(layer ${test_dir} NAME)
