@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Installs whatever skipframe needs that is missing (Debian 12 packages only), then configures and
+# builds into build/. Safe to run again: it installs nothing that is present and rebuilds
+# incrementally. Run as root, or as a user with sudo.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(
+  # toolchain
+  g++ make cmake pkg-config
+  # the libraries skipframe is built on
+  libtorch-dev libopenblas0-openmp libmujoco-dev libosmesa6-dev libeigen3-dev
+  libfmt-dev libspdlog-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
+  libpng-dev libzstd-dev liblz4-dev libgtest-dev libbenchmark-dev
+  # plots and videos
+  gnuplot-nox ffmpeg fonts-dejavu-core
+)
+
+missing=()
+for package in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  as_root=()
+  [ "$(id -u)" -eq 0 ] || as_root=(sudo)
+  export DEBIAN_FRONTEND=noninteractive
+  "${as_root[@]}" apt-get update -qq
+  "${as_root[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+# LibTorch's linear layers must run on OpenBLAS, not the reference BLAS (several times slower).
+if command -v update-alternatives >/dev/null; then
+  openblas=$(update-alternatives --list libblas.so.3-x86_64-linux-gnu 2>/dev/null | grep -m1 openblas || true)
+  if [ -n "$openblas" ]; then
+    as_root=()
+    [ "$(id -u)" -eq 0 ] || as_root=(sudo)
+    "${as_root[@]}" update-alternatives --set libblas.so.3-x86_64-linux-gnu "$openblas" >/dev/null
+  fi
+fi
+
+jobs=$(nproc 2>/dev/null || echo 2)
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j"$jobs"
+echo "setup: built build/skipframe"
