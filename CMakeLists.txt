@@ -71,10 +71,26 @@ else()
   target_link_libraries(skipframe_buffers INTERFACE skipframe_core)
 endif()
 
+# ---- torch: networks, SAC, relabelers (agents/) and augmentations (augment/) ----
+# <torch/torch.h> costs ~20 s per translation unit here, so it is precompiled once for this library
+# (and reused by test_agents); headers outside agents/ and augment/ never include torch.
+if(SKIPFRAME_WITH_TORCH)
+  find_package(Torch REQUIRED)
+  file(GLOB SKIPFRAME_TORCH_SOURCES CONFIGURE_DEPENDS
+    ${CMAKE_SOURCE_DIR}/agents/*.cpp ${CMAKE_SOURCE_DIR}/augment/*.cpp)
+  add_library(skipframe_torch STATIC ${SKIPFRAME_TORCH_SOURCES})
+  target_link_libraries(skipframe_torch PUBLIC skipframe_envs skipframe_buffers ${TORCH_LIBRARIES})
+  target_compile_definitions(skipframe_torch PUBLIC SKIPFRAME_WITH_TORCH=1)
+  target_precompile_headers(skipframe_torch PRIVATE <torch/torch.h>)
+endif()
+
 # ---- the command-line program ----
 file(GLOB SKIPFRAME_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/experiments/*.cpp)
 add_executable(skipframe ${SKIPFRAME_CLI_SOURCES})
 target_link_libraries(skipframe PRIVATE skipframe_envs skipframe_buffers CLI11::CLI11)
+if(SKIPFRAME_WITH_TORCH)
+  target_link_libraries(skipframe PRIVATE skipframe_torch)
+endif()
 
 # ---- tests: one GoogleTest binary per tests/<layer>/ folder ----
 enable_testing()
@@ -84,9 +100,17 @@ foreach(test_dir ${SKIPFRAME_TEST_DIRS})
   if(IS_DIRECTORY ${test_dir})
     get_filename_component(layer ${test_dir} NAME)
     file(GLOB layer_test_sources CONFIGURE_DEPENDS ${test_dir}/*.cpp)
+    if(layer STREQUAL "agents" AND NOT SKIPFRAME_WITH_TORCH)
+      set(layer_test_sources "")  # the agent tests need LibTorch
+    endif()
     if(layer_test_sources)
       add_executable(test_${layer} ${layer_test_sources} ${CMAKE_SOURCE_DIR}/tests/test_main.cpp)
       target_link_libraries(test_${layer} PRIVATE skipframe_envs skipframe_buffers GTest::gtest)
+      if(layer STREQUAL "agents")
+        target_link_libraries(test_${layer} PRIVATE skipframe_torch)
+        target_precompile_headers(test_${layer} REUSE_FROM skipframe_torch)
+      endif()
+      target_include_directories(test_${layer} PRIVATE ${CMAKE_SOURCE_DIR})
       target_compile_definitions(test_${layer} PRIVATE SKIPFRAME_BINARY="$<TARGET_FILE:skipframe>")
       if(layer STREQUAL "cli")
         add_dependencies(test_${layer} skipframe)  # these tests run the program itself

@@ -1,0 +1,42 @@
+#include "tests/cli/program_runner.h"
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace skipframe::testing {
+namespace {
+
+std::string slurp(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+std::string fresh_temp_dir(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("skipframe_cli_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+ProgramResult run_skipframe(const std::string& arguments) {
+  const std::filesystem::path scratch = fresh_temp_dir("capture_" + std::to_string(std::rand()));
+  const std::string command = std::string(SKIPFRAME_BINARY) + " " + arguments + " >" + (scratch / "out").string() +
+                              " 2>" + (scratch / "err").string() + " </dev/null";
+  const int status = std::system(command.c_str());
+  ProgramResult result;
+  result.exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  result.out = slurp(scratch / "out");
+  result.err = slurp(scratch / "err");
+  std::filesystem::remove_all(scratch);
+  return result;
+}
+
+}  // namespace skipframe::testing
