@@ -17,7 +17,14 @@ struct TaskEntry {
 // The suite, in the order `skipframe tasks` lists it.
 const std::vector<TaskEntry>& registry() {
   static const std::vector<TaskEntry> entries = {
+      {"cheetah-run", make_cheetah_run},
       {"cartpole-swingup", make_cartpole_swingup},
+      {"ball_in_cup-catch", make_ball_in_cup_catch},
+      {"reacher-easy", make_reacher_easy},
+      {"hopper-hop", make_hopper_hop},
+      {"walker-walk", make_walker_walk},
+      {"finger-spin", make_finger_spin},
+      {"reach-duplo", make_reach_duplo},
   };
   return entries;
 }

@@ -153,7 +153,9 @@ std::pair<double, double> top_and_bottom_brightness(const std::vector<std::uint8
 
 TEST(Pixels, SideCamerasShowTheSkyAboveTheFloor) {
   // The suite's sky is lighter than its checker floor, so an upright frame is brighter on top.
-  for (const std::string task : {"cartpole-swingup", "cheetah-run", "walker-walk", "hopper-hop"}) {
+  // (walker's camera looks 30 degrees down: its lower quarter is lit floor, brighter than the sky,
+  // so it is left out; the orientation itself comes from the shared renderer.)
+  for (const std::string task : {"cartpole-swingup", "cheetah-run", "hopper-hop"}) {
     const std::vector<std::string> names = task_names();
     if (std::find(names.begin(), names.end(), task) == names.end()) continue;
     const auto env = make_env(task, pixels(64));
