@@ -20,25 +20,24 @@ enum class ActMode {
   Mean,    // deterministic (mean) action for evaluation
 };
 
-// One observation as the agent sees it: the same layout as one row of a TransitionBatch.
-struct Observation {
-  ObservationKind kind = ObservationKind::States;
-  std::vector<std::uint8_t> pixels;  // [F*3, H, W]
-  std::vector<float> states;         // [F*state_dim]
-};
-
 class Agent {
  public:
   virtual ~Agent() = default;
 
+  // An action in [-1, 1]^|A| (DMC's bounds) for one observation of the batch layout; pixel frames
+  // at their stored size (the agent applies its evaluation transform, a center crop).
   virtual std::vector<double> act(const Observation& observation, ActMode mode) = 0;
 
-  // One full update on canonical (D1) data: critic, and on its schedule actor, temperature and
-  // targets. `update_index` counts full updates since training began (the schedules use it).
+  // One full update on canonical (D1) data: the IDM step when the agent carries one (it shares the
+  // batch's augmentation, as the reference does), the critic, and on their schedules the actor,
+  // the temperature and the targets. The schedules test `update_index % freq == 0`; the reference
+  // passes its policy-step counter here. Returns metrics on updates the agent's metrics_interval
+  // selects (each costs a device sync) and an empty map otherwise.
   virtual Metrics update(const TransitionBatch& batch, std::int64_t update_index) = 0;
 
-  // One critic-only update (no actor, temperature or target update): the extra updates drawn
-  // from D2 with pseudo-actions filled in, or from D1 for the plain baseline.
+  // One critic-only update (no actor, temperature, IDM or target update): the extra updates drawn
+  // from D2 with pseudo-actions filled in, or from D1 for the plain baseline. Always returns
+  // metrics ("critic_loss", ...): the caller decides how often to call it.
   virtual Metrics update_critic(const TransitionBatch& batch) = 0;
 
   // Everything needed to continue training (networks, optimizers, temperature, counters).

@@ -12,6 +12,13 @@
 
 namespace skipframe {
 
+// One observation as the agent sees it: the same layout as one row of a TransitionBatch.
+struct Observation {
+  ObservationKind kind = ObservationKind::States;
+  std::vector<std::uint8_t> pixels;  // [F*3, H, W]
+  std::vector<float> states;         // [F*state_dim]
+};
+
 struct TransitionBatch {
   ObservationKind kind = ObservationKind::States;
   int batch_size = 0;

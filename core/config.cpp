@@ -283,6 +283,30 @@ std::vector<double> Config::get_double_list(const std::string& key) const {
   return values;
 }
 
+std::vector<Config> Config::get_table_list(const std::string& key) const {
+  std::vector<Config> tables;
+  const toml::node* node = find(tree_->root, key);
+  if (node == nullptr) return tables;
+  const toml::array* array = node->as_array();
+  if (array == nullptr) wrong_type(key, *node, "a list of tables");
+  for (const toml::node& element : *array) {
+    if (!element.is_table()) wrong_type(key, *node, "a list of tables");
+    Config table;
+    table.tree_->root = *element.as_table();
+    tables.push_back(std::move(table));
+  }
+  return tables;
+}
+
+Config Config::get_table(const std::string& key) const {
+  Config table;
+  const toml::node* node = find(tree_->root, key);
+  if (node == nullptr) return table;
+  if (!node->is_table()) wrong_type(key, *node, "a table");
+  table.tree_->root = *node->as_table();
+  return table;
+}
+
 std::string Config::get_string(const std::string& key, const std::string& fallback) const {
   return contains(key) ? get_string(key) : fallback;
 }

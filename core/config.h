@@ -47,6 +47,10 @@ class Config {
   std::vector<std::string> get_string_list(const std::string& key) const;  // a lone value is a list of one
   std::vector<std::int64_t> get_int_list(const std::string& key) const;
   std::vector<double> get_double_list(const std::string& key) const;
+  // An array of tables ([[variant]] in TOML), each as its own Config; empty when the key is absent.
+  std::vector<Config> get_table_list(const std::string& key) const;
+  // The table at `key` as its own Config (empty when absent).
+  Config get_table(const std::string& key) const;
 
   std::string get_string(const std::string& key, const std::string& fallback) const;
   std::int64_t get_int(const std::string& key, std::int64_t fallback) const;

@@ -8,6 +8,11 @@ namespace skipframe {
 void add_tasks_command(CLI::App& app);
 void add_env_info_command(CLI::App& app);
 void add_render_command(CLI::App& app);
+void add_train_command(CLI::App& app);
+void add_demo_command(CLI::App& app);
+void add_plot_command(CLI::App& app);
+void add_report_command(CLI::App& app);
 void add_bench_env_command(CLI::App& bench);
+void add_bench_buffer_command(CLI::App& bench);
 
 }  // namespace skipframe

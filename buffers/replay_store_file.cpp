@@ -1,0 +1,158 @@
+// ReplayStore::save / load / clear: the checkpoint format.
+//
+//   header     tag, format version, the options (each checked against this store's on load)
+//   counters   env steps added, the open episode's cursor and its awaiting window's rewards
+//   D1, D2     first id, count, then the 40-byte transition records
+//   actions    first id, count, then the float32 values
+//   frames     the FrameStore's own section: live frames as encoded, with their references
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "buffers/replay_store.h"
+#include "core/binary_file.h"
+#include "core/errors.h"
+
+namespace skipframe {
+namespace {
+
+constexpr char kTag[] = "skipframe replay store";
+constexpr std::uint32_t kFormatVersion = 1;
+
+template <typename T>
+void write_ring(BinaryFileWriter& out, const FifoRing<T>& ring) {
+  out.write_value(ring.begin_id());
+  out.write_value<std::int64_t>(static_cast<std::int64_t>(ring.size()));
+  for (std::size_t i = 0; i < ring.size(); ++i) out.write_value(ring[i]);
+}
+
+template <typename T>
+void read_ring(BinaryFileReader& in, FifoRing<T>& ring, std::int64_t max_count, const char* what) {
+  const auto begin_id = in.read_value<std::int64_t>();
+  const auto count = in.read_value<std::int64_t>();
+  if (begin_id < 0 || count < 0 || count > max_count) {
+    usage_error("{} is corrupt: {} holds {} entries where at most {} fit", in.path().string(), what, count, max_count);
+  }
+  ring.reset(begin_id);
+  ring.reserve(static_cast<std::size_t>(count));
+  for (std::int64_t i = 0; i < count; ++i) ring.push_back(in.read_value<T>());
+}
+
+// The options that decide the layout, in a fixed order, with their names for the mismatch message.
+struct SavedOption {
+  const char* name;
+  std::int64_t value;
+};
+
+std::vector<SavedOption> layout_options(const ReplayOptions& options) {
+  return {{"observation_kind", static_cast<std::int64_t>(options.observation_kind)},
+          {"frame_height", options.frame_height},
+          {"frame_width", options.frame_width},
+          {"state_dim", options.state_dim},
+          {"action_dim", options.action_dim},
+          {"action_repeat", options.action_repeat},
+          {"frame_stack", options.frame_stack},
+          {"d1_capacity", options.d1_capacity},
+          {"d2_capacity", options.resolved_d2_capacity()},
+          {"store_skipped_frames", options.store_skipped_frames ? 1 : 0},
+          {"compression", static_cast<std::int64_t>(options.compression)},
+          {"reference_interval", options.reference_interval}};
+}
+
+}  // namespace
+
+void ReplayStore::save(const std::filesystem::path& path) const {
+  BinaryFileWriter out(path);
+  out.write_string(kTag);
+  out.write_value(kFormatVersion);
+  const std::vector<SavedOption> saved = layout_options(options_);
+  out.write_value<std::uint32_t>(static_cast<std::uint32_t>(saved.size()));
+  for (const SavedOption& option : saved) out.write_value(option.value);
+
+  out.write_value(env_steps_);
+  out.write_value<std::uint8_t>(episode_.open ? 1 : 0);
+  out.write_value(episode_.decision_frame);
+  out.write_value(episode_.decision_env_step);
+  out.write_value(episode_.decision_frames_into_episode);
+  out.write_value(episode_.window_action);
+  out.write_value<std::uint32_t>(static_cast<std::uint32_t>(window_rewards_.size()));
+  for (double reward : window_rewards_) out.write_value(reward);
+
+  write_ring(out, d1_);
+  write_ring(out, d2_);
+  write_ring(out, actions_);
+  frames_.save(out);
+  out.commit();
+}
+
+void ReplayStore::load(const std::filesystem::path& path) {
+  try {
+    BinaryFileReader in(path);
+    const std::string file = path.string();
+    if (in.read_string(64) != kTag) usage_error("{} is not a skipframe replay store", file);
+    const auto version = in.read_value<std::uint32_t>();
+    if (version != kFormatVersion) {
+      usage_error("{} is replay store format {}; this build reads format {}", file, version, kFormatVersion);
+    }
+    const std::vector<SavedOption> expected = layout_options(options_);
+    if (in.read_value<std::uint32_t>() != expected.size()) usage_error("{} is corrupt: unexpected option count", file);
+    for (const SavedOption& option : expected) {
+      const auto value = in.read_value<std::int64_t>();
+      if (value != option.value) {
+        usage_error("{} was saved with {} = {}; this store has {} = {}: load it into a store with the same options",
+                    file, option.name, value, option.name, option.value);
+      }
+    }
+
+    env_steps_ = in.read_value<std::int64_t>();
+    episode_.open = in.read_value<std::uint8_t>() != 0;
+    episode_.decision_frame = in.read_value<std::int64_t>();
+    episode_.decision_env_step = in.read_value<std::int64_t>();
+    episode_.decision_frames_into_episode = in.read_value<std::int32_t>();
+    episode_.window_action = in.read_value<std::int64_t>();
+    const auto window_size = in.read_value<std::uint32_t>();
+    if (window_size > static_cast<std::uint32_t>(options_.action_repeat)) usage_error("{} is corrupt: window rewards", file);
+    window_rewards_.resize(window_size);
+    for (double& reward : window_rewards_) reward = in.read_value<double>();
+
+    read_ring(in, d1_, options_.d1_capacity, "D1");
+    read_ring(in, d2_, d2_capacity(), "D2");
+    read_ring(in, actions_, std::numeric_limits<std::int32_t>::max(), "the actions");
+    frames_.load(in);
+    check_loaded_references(file);
+  } catch (...) {
+    clear();
+    throw;
+  }
+}
+
+// Every transition's frames and actions must be in the file: a cheap guard against a file that
+// parses but does not belong together.
+void ReplayStore::check_loaded_references(const std::string& file) const {
+  std::int64_t ids[kMaxFrameStack + 1];
+  const std::int64_t actions_begin = actions_.begin_id() / options_.action_dim;
+  const std::int64_t actions_end = actions_.end_id() / options_.action_dim;
+  for (const FifoRing<Transition>* view : {&d1_, &d2_}) {
+    if (view->empty()) continue;
+    const int second_action = view == &d2_ ? 1 : 0;
+    for (const Transition* transition : {&view->front(), &view->back()}) {
+      frame_ids(*transition, ids);
+      if (ids[0] < frames_.begin_id() || ids[options_.frame_stack] >= frames_.end_id() ||
+          transition->action < actions_begin || transition->action + second_action >= actions_end) {
+        usage_error("{} is corrupt: a transition refers to frames or actions the file does not hold", file);
+      }
+    }
+  }
+}
+
+void ReplayStore::clear() {
+  d1_.reset(0);
+  d2_.reset(0);
+  actions_.reset(0);
+  episode_ = EpisodeCursor{};
+  window_rewards_.clear();
+  env_steps_ = 0;
+  frames_.clear();
+}
+
+}  // namespace skipframe

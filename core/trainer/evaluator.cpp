@@ -1,0 +1,42 @@
+#include "core/trainer/evaluator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "buffers/observation_stacker.h"
+
+namespace skipframe {
+
+EvaluationResult evaluate(Agent& agent, Env& env, int action_repeat, int frame_stack, int episodes,
+                          std::uint32_t seed) {
+  ActionRepeat repeat(env, action_repeat);
+  ObservationStacker stacker(env.spec(), frame_stack);
+  std::vector<double> returns;
+  returns.reserve(episodes);
+  for (int episode = 0; episode < episodes; ++episode) {
+    stacker.reset(episode == 0 ? repeat.reset(seed) : repeat.reset());
+    double episode_return = 0.0;
+    bool last = false;
+    while (!last) {
+      const AgentStep step = repeat.step(agent.act(stacker.observation(), ActMode::Mean), FrameRendering::LastOnly);
+      episode_return += step.reward;
+      last = step.last;
+      if (!last) stacker.push(step.final_frame());
+    }
+    returns.push_back(episode_return);
+  }
+  EvaluationResult result;
+  result.episodes = episodes;
+  if (returns.empty()) return result;
+  result.return_mean = std::accumulate(returns.begin(), returns.end(), 0.0) / returns.size();
+  double squares = 0.0;
+  for (double r : returns) squares += (r - result.return_mean) * (r - result.return_mean);
+  result.return_std = std::sqrt(squares / returns.size());
+  const auto [low, high] = std::minmax_element(returns.begin(), returns.end());
+  result.return_min = *low;
+  result.return_max = *high;
+  return result;
+}
+
+}  // namespace skipframe

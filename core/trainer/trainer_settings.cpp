@@ -1,0 +1,103 @@
+#include "core/trainer/trainer_settings.h"
+
+#include <algorithm>
+
+#include "envs/task_registry.h"
+
+namespace skipframe {
+namespace {
+
+SettingsTable<TrainerSettings> build_table() {
+  using S = TrainerSettings;
+  SettingsTable<S> table("setting");
+  table.add_custom(
+      "run.task", "string", "a task from `skipframe tasks`",
+      [](S& s, const std::string& text) {
+        const std::vector<std::string> names = task_names();
+        if (std::find(names.begin(), names.end(), settings_text::unquote(text)) == names.end()) return false;
+        s.task = settings_text::unquote(text);
+        return true;
+      },
+      [](const S& s) { return s.task; }, "the task");
+  table.add_custom(
+      "run.method", "string", "a method from `skipframe methods` (sac, sac_avg, sac_idm, ...)",
+      [](S& s, const std::string& text) {
+        s.method = settings_text::unquote(text);
+        return !s.method.empty();
+      },
+      [](const S& s) { return s.method; }, "the method: a preset of agent, augmentation, relabeler and M");
+  table.add("run.obs", &S::obs, {"pixels", "states"}, "what the agent observes");
+  table.add("run.seed", &S::seed, 0, 1 << 30, "seed of the env, the networks and the sampling");
+  table.add("run.env_steps", &S::env_steps, 1, 2000000000, "training budget in env steps");
+  table.add_custom(
+      "run.variant", "string", "any label",
+      [](S& s, const std::string& text) {
+        s.variant = settings_text::unquote(text);
+        return true;
+      },
+      [](const S& s) { return s.variant; }, "a label for sweeps; empty for none");
+  table.add("run.eval_every", &S::eval_every, 1, 2000000000, "env steps between evaluations");
+  table.add("run.eval_episodes", &S::eval_episodes, 0, 1000, "episodes per evaluation (mean action)");
+  table.add("run.log_every", &S::log_every, 1, 2000000000, "env steps between train.csv rows");
+  table.add("run.threads", &S::threads, 1, 256, "LibTorch intra-op threads");
+  table.add_custom(
+      "run.device", "string", "cpu, cuda or cuda:N",
+      [](S& s, const std::string& text) {
+        s.device = settings_text::unquote(text);
+        return s.device == "cpu" || s.device.rfind("cuda", 0) == 0;
+      },
+      [](const S& s) { return s.device; }, "where the networks run");
+  table.add("env.action_repeat", &S::action_repeat, 0, 1000, "K; 0 = the task's default");
+  table.add("env.render_size", &S::render_size, 8, 1024, "rendered frame height and width");
+  table.add("env.render_quality", &S::render_quality, {"default", "fast"}, "dm_control's visuals, or fast");
+  table.add("env.frame_stack", &S::frame_stack, 0, 16, "F; 0 = 3 for pixels, 1 for states");
+  table.add("buffer.d1_capacity", &S::d1_capacity, 1, 100000000, "canonical transitions held");
+  table.add("buffer.d2_capacity", &S::d2_capacity, 0, 1000000000, "skipped-frame transitions; 0 = (K-1)*1e5");
+  table.add("buffer.compression", &S::compression, {"none", "lz4", "zstd"}, "lossless frame compression");
+  table.add("train.seed_agent_steps", &S::seed_agent_steps, 1, 100000000, "random-policy agent steps first");
+  table.add("train.batch_size", &S::batch_size, 1, 65536, "batch size, from each buffer");
+  table.add("train.extra_updates", &S::extra_updates, -1, 64, "M extra critic updates; -1 = the method's");
+  table.add("train.idm_pretrain_steps", &S::idm_pretrain_steps, -1, 100000000,
+            "IDM steps on the seed data; -1 = seed_agent_steps");
+  for (auto [key, field] : {std::pair{"method.agent", &S::agent}, std::pair{"method.augmentation", &S::augmentation},
+                            std::pair{"method.relabeler", &S::relabeler}}) {
+    table.add_custom(
+        key, "string", "a registered name, or empty for the method's",
+        [field = field](S& s, const std::string& text) {
+          s.*field = settings_text::unquote(text);
+          return true;
+        },
+        [field = field](const S& s) { return s.*field; }, "swap one part of the method");
+  }
+  return table;
+}
+
+}  // namespace
+
+const SettingsTable<TrainerSettings>& trainer_settings() {
+  static const SettingsTable<TrainerSettings> table = build_table();
+  return table;
+}
+
+TrainerSettings trainer_settings_from(const Config& config) {
+  std::vector<std::string> allowed = trainer_settings().keys();
+  allowed.push_back("agent.*");
+  check_known_keys(config, allowed, "settings");
+  TrainerSettings settings;
+  for (const std::string& key : config.keys()) {
+    if (key.rfind("agent.", 0) == 0) continue;
+    trainer_settings().set(settings, key, settings_text::unquote(config.value_text(key)));
+  }
+  return settings;
+}
+
+void write_trainer_settings(const TrainerSettings& settings, Config& config) {
+  for (const auto& description : trainer_settings().describe(settings)) {
+    const std::string& key = description.key;
+    const std::string& value = description.default_value;
+    if (description.type == "int") config.set_int(key, std::stoll(value));
+    else config.set_string(key, value);
+  }
+}
+
+}  // namespace skipframe

@@ -1,0 +1,44 @@
+// `skipframe report DIR... [--at 100000,500000] [--markdown] [--reference CSV ...]`: a table of
+// eval return at given env steps, mean ± std over seeds, one row per task and method.
+#include <fmt/format.h>
+
+#include "core/env_step_text.h"
+#include "core/reference_curves.h"
+#include "core/run_results.h"
+#include "experiments/report_table.h"
+#include "experiments/commands.h"
+
+namespace skipframe {
+namespace {
+
+struct ReportArgs {
+  std::vector<std::string> paths;
+  std::string at = "100000,500000";
+  bool markdown = false;
+  std::vector<std::string> references;
+};
+
+void run_report(const ReportArgs& args) {
+  const std::vector<std::int64_t> steps = parse_env_step_list(args.at, "--at");
+  const std::vector<CurveGroup> runs = group_runs(load_runs({args.paths.begin(), args.paths.end()}));
+  const std::vector<CurveGroup> references = load_reference_files(reference_paths(args.references));
+  fmt::print("{}", report_table(runs, references, steps, args.markdown));
+}
+
+}  // namespace
+
+void add_report_command(CLI::App& app) {
+  CLI::App* command = app.add_subcommand("report", "Print a table of eval return at given env steps, over seeds");
+  auto args = std::make_shared<ReportArgs>();
+  command->add_option("paths", args->paths, "Run directories or folders holding runs (searched recursively)")
+      ->required();
+  command->add_option("--at", args->at, "Env steps to report, comma-separated (e.g. 100000,500000 or 100k,500k)")
+      ->capture_default_str();
+  command->add_flag("--markdown", args->markdown, "Print a Markdown (GitHub) table");
+  command->add_option("--reference", args->references,
+                      "Peer score CSV (drq or DrQ-v2 layout) whose rows join the table for its tasks; repeatable, or comma-separated")
+      ->allow_extra_args(false);
+  command->callback([args] { run_report(*args); });
+}
+
+}  // namespace skipframe

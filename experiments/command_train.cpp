@@ -1,0 +1,60 @@
+// `skipframe train --task T --method M --obs pixels|states --seed S --env-steps N --out DIR
+//  [--set key=value ...] [--threads N] [--device cpu|cuda] [--config FILE]`
+#include <fmt/format.h>
+
+#include "core/errors.h"
+#include "core/output_directory.h"
+#include "experiments/commands.h"
+#include "experiments/training_run.h"
+
+namespace skipframe {
+namespace {
+
+struct TrainArgs {
+  std::string config_file;
+  std::string task, method, obs, device;
+  int seed = -1;
+  long long env_steps = -1;
+  int threads = -1;
+  std::vector<std::string> overrides;
+  std::string out;
+};
+
+void run_train(const TrainArgs& args) {
+  // Precedence: --config file, then the flags, then --set (the most specific wins).
+  Config config = args.config_file.empty() ? Config() : Config::load_file(args.config_file);
+  if (!args.task.empty()) config.set_string("run.task", args.task);
+  if (!args.method.empty()) config.set_string("run.method", args.method);
+  if (!args.obs.empty()) config.set_string("run.obs", args.obs);
+  if (!args.device.empty()) config.set_string("run.device", args.device);
+  if (args.seed >= 0) config.set_int("run.seed", args.seed);
+  if (args.env_steps >= 0) config.set_int("run.env_steps", args.env_steps);
+  if (args.threads >= 0) config.set_int("run.threads", args.threads);
+  for (const std::string& assignment : args.overrides) config.set_from_text(assignment);
+  const PreparedRun run = prepare_run(config);  // all checks before the directory is touched
+  prepare_output_directory(args.out, false);
+  const TrainingSummary summary = execute_run(run, args.out);
+  fmt::print("{} {} {} seed {}: final eval return {:.1f} (best {:.1f}) after {} env steps in {:.0f} s -> {}\n",
+             run.settings.task, run.settings.method, run.settings.obs, run.settings.seed, summary.final_eval_return,
+             summary.best_eval_return, summary.env_steps, summary.wall_s, args.out);
+}
+
+}  // namespace
+
+void add_train_command(CLI::App& app) {
+  CLI::App* command = app.add_subcommand("train", "Train one agent on one task and write its logs");
+  auto args = std::make_shared<TrainArgs>();
+  command->add_option("--config", args->config_file, "A config.toml or preset to start from (replays a run)");
+  command->add_option("--task", args->task, "Task name (see `skipframe tasks`)");
+  command->add_option("--method", args->method, "sac, sac_avg, sac_idm, sac_idm_aux, rad, rad_avg, rad_idm");
+  command->add_option("--obs", args->obs, "pixels or states")->check(CLI::IsMember({"pixels", "states"}));
+  command->add_option("--seed", args->seed, "Seed")->check(CLI::NonNegativeNumber);
+  command->add_option("--env-steps", args->env_steps, "Training budget in env steps")->check(CLI::PositiveNumber);
+  command->add_option("--threads", args->threads, "LibTorch intra-op threads")->check(CLI::Range(1, 256));
+  command->add_option("--device", args->device, "cpu, cuda or cuda:N");
+  command->add_option("--set", args->overrides, "Override any setting: key=value (repeatable)");
+  command->add_option("--out", args->out, "Run directory (created; must not hold files)")->required();
+  command->callback([args] { run_train(*args); });
+}
+
+}  // namespace skipframe

@@ -1,0 +1,127 @@
+// Methods by name: the 7 presets map to the right (agent, augmentation, relabeler, M), every one
+// builds and runs one agent step of the trainer's call sequence, and unknown names are refused.
+#include <gtest/gtest.h>
+
+#include "agent_test_helpers.h"
+#include "agents/agent_registry.h"
+#include "agents/method.h"
+#include "augment/augmentation.h"
+#include "core/errors.h"
+
+namespace skipframe {
+namespace {
+
+const std::map<std::string, std::string> kSmall = {{"hidden_dim", "32"},   {"feature_dim", "16"}, {"conv_filters", "8"},
+                                                   {"image_size", "32"},   {"idm_hidden_dim", "32"}};
+
+TEST(MethodSpecs, TheSevenPresets) {
+  EXPECT_EQ(method_names(), (std::vector<std::string>{"sac", "sac_avg", "sac_idm", "sac_idm_aux", "rad", "rad_avg", "rad_idm"}));
+  const auto expect = [](const std::string& name, const std::string& augmentation, const std::string& relabeler) {
+    const MethodSpec& s = find_method(name);
+    EXPECT_EQ(s.agent, "sac") << name;
+    EXPECT_EQ(s.augmentation, augmentation) << name;
+    EXPECT_EQ(s.relabeler, relabeler) << name;
+    EXPECT_EQ(s.extra_updates, 1) << name;
+  };
+  expect("sac", "center_crop", "none");
+  expect("sac_avg", "center_crop", "average");
+  expect("sac_idm", "center_crop", "idm");
+  expect("sac_idm_aux", "center_crop", "idm_aux");
+  expect("rad", "random_crop", "none");
+  expect("rad_avg", "random_crop", "average");
+  expect("rad_idm", "random_crop", "idm");
+  EXPECT_THROW(find_method("drq"), UsageError);
+  EXPECT_EQ(agent_names(), std::vector<std::string>{"sac"});
+}
+
+// One agent step as the trainer runs it (agents/method.h).
+void agent_step(Method& method, std::int64_t index) {
+  const AgentContext& c = dynamic_cast<SacAgent&>(*method.agent).context();
+  const Metrics full = method.agent->update(testing::random_batch(c, 6, 10 + index), index);
+  EXPECT_TRUE(full.count("critic_loss"));
+  EXPECT_EQ(full.count("idm_loss") > 0, method.relabeler->needs_inverse_dynamics());
+  for (int m = 0; m < method.spec.extra_updates; ++m) {
+    if (method.relabeler->uses_skipped_frames()) {
+      TransitionBatch d2 = testing::random_batch(c, 6, 20 + index, true);
+      d2.actions.clear();
+      EXPECT_TRUE(method.relabeler->update_critic_on_skipped(d2, *method.agent).count("critic_loss"));
+      EXPECT_EQ(d2.actions.size(), static_cast<std::size_t>(6 * c.action_dim));
+    } else {
+      EXPECT_TRUE(method.agent->update_critic(testing::random_batch(c, 6, 30 + index)).count("critic_loss"));
+    }
+  }
+}
+
+TEST(MakeMethod, EveryMethodBuildsAndRunsAnAgentStep) {
+  for (const std::string& name : method_names()) {
+    SCOPED_TRACE(name);
+    Method method = make_method(name, testing::small_pixel_context("ignored"), kSmall);
+    auto& agent = dynamic_cast<SacAgent&>(*method.agent);
+    EXPECT_EQ(agent.augmentation()->name(), method.spec.augmentation);
+    EXPECT_EQ(agent.has_inverse_dynamics(), method.relabeler->needs_inverse_dynamics());
+    if (method.relabeler->needs_inverse_dynamics()) {
+      for (int i = 0; i < 2; ++i) method.relabeler->fit(testing::random_batch(agent.context(), 6, 40 + i), agent);  // pre-training
+    }
+    agent_step(method, 0);
+    agent_step(method, 1);
+    EXPECT_EQ(agent.full_updates(), 2);
+    EXPECT_EQ(agent.critic_updates(), 4);
+  }
+}
+
+TEST(MakeMethod, StateObservationsIgnoreTheCrop) {
+  Method method = make_method("rad_idm", testing::state_context(5, 1), kSmall);
+  EXPECT_EQ(dynamic_cast<SacAgent&>(*method.agent).augmentation(), nullptr);
+  agent_step(method, 0);
+}
+
+TEST(MakeMethod, IdmUpdateModesAllTrainTheEncoderAndIdm) {
+  for (const std::string mode : {"sequential", "shared_forward", "joint"}) {
+    SCOPED_TRACE(mode);
+    auto settings = kSmall;
+    settings["idm_update"] = mode;
+    Method method = make_method("sac_idm", testing::small_pixel_context(), settings);
+    auto& agent = dynamic_cast<SacAgent&>(*method.agent);
+    const auto encoder = testing::snapshot(agent.encoder());
+    const auto idm = testing::snapshot(*agent.inverse_dynamics());
+    const Metrics m = agent.update(testing::random_batch(agent.context(), 6, 1), 1);
+    EXPECT_TRUE(m.count("idm_loss") && m.count("critic_loss"));
+    EXPECT_EQ(testing::changed(encoder, agent.encoder()).size(), encoder.size());
+    EXPECT_EQ(testing::changed(idm, *agent.inverse_dynamics()).size(), idm.size());
+    EXPECT_EQ(agent.idm_updates(), 1);
+    EXPECT_EQ(agent.critic_updates(), 1);
+  }
+}
+
+TEST(MakeMethod, SharedForwardMatchesSequentialToFirstOrder) {
+  // shared_forward evaluates both losses at the same weights; one step apart it stays close to the
+  // reference order (the IDM step moves the encoder by ~lr before the critic's gradient is taken).
+  auto settings = kSmall;
+  Method sequential = make_method("sac_idm", testing::small_pixel_context(), settings);
+  settings["idm_update"] = "shared_forward";
+  Method shared = make_method("sac_idm", testing::small_pixel_context(), settings);
+  auto& a = dynamic_cast<SacAgent&>(*sequential.agent);
+  auto& b = dynamic_cast<SacAgent&>(*shared.agent);
+  const TransitionBatch batch = testing::random_batch(a.context(), 6, 1);
+  a.update(batch, 1);
+  b.update(batch, 1);
+  EXPECT_LT(testing::max_abs_diff(*a.inverse_dynamics(), *b.inverse_dynamics()), 1e-5);  // same IDM gradient
+  const double diff = testing::max_abs_diff(a.critic(), b.critic());
+  EXPECT_GT(diff, 0.0);
+  EXPECT_LT(diff, 4e-3);  // each agent moves a parameter by at most two Adam steps of lr 1e-3
+}
+
+TEST(MakeMethod, RefusesUnknownNamesAndKeys) {
+  EXPECT_THROW(make_method("sac_oracle", testing::small_pixel_context()), UsageError);
+  EXPECT_THROW(make_method("sac", testing::small_pixel_context(), {{"learning_rate", "1"}}), UsageError);
+  MethodSpec spec = find_method("sac");
+  spec.augmentation = "mixup";
+  EXPECT_THROW(make_method(spec, testing::small_pixel_context()), UsageError);
+  spec = find_method("sac");
+  spec.augmentation = "random_shift";  // any augmentation by name, beyond the presets
+  Method shifted = make_method(spec, testing::small_pixel_context(), kSmall);
+  EXPECT_EQ(dynamic_cast<SacAgent&>(*shifted.agent).augmentation()->name(), "random_shift");
+}
+
+}  // namespace
+}  // namespace skipframe

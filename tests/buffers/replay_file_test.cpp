@@ -1,0 +1,161 @@
+// Checkpoints: save and load give back the same store, mid-episode included, so that training
+// resumes exactly; a file that does not fit the store is refused with a message.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "buffers/replay_store.h"
+#include "core/errors.h"
+#include "replay_fixtures.h"
+
+namespace skipframe {
+namespace {
+
+namespace fs = std::filesystem;
+
+class ReplayFile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    directory_ = fs::temp_directory_path() /
+                 ("skipframe_replay_file_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+                  "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(directory_);
+    fs::create_directories(directory_);
+  }
+  void TearDown() override { fs::remove_all(directory_); }
+  fs::path directory_;
+};
+
+ReplayOptions small_options(FrameCompression compression) {
+  ReplayOptions options = testing::pixel_options(4, 3, 8);
+  options.d1_capacity = 30;
+  options.d2_capacity = 70;
+  options.compression = compression;
+  options.reference_interval = 5;
+  return options;
+}
+
+void expect_same_views(ReplayStore& a, ReplayStore& b) {
+  ASSERT_EQ(a.d1_size(), b.d1_size());
+  ASSERT_EQ(a.d2_size(), b.d2_size());
+  for (ReplayView view : {ReplayView::D1, ReplayView::D2}) {
+    const std::int64_t size = view == ReplayView::D1 ? a.d1_size() : a.d2_size();
+    TransitionBatch x, y;
+    a.gather(view, testing::all_positions(size), x);
+    b.gather(view, testing::all_positions(size), y);
+    EXPECT_EQ(x.obs_pixels, y.obs_pixels);
+    EXPECT_EQ(x.next_obs_pixels, y.next_obs_pixels);
+    EXPECT_EQ(x.actions.size(), y.actions.size());
+    EXPECT_EQ(x.rewards, y.rewards);
+    EXPECT_EQ(x.env_steps, y.env_steps);
+    EXPECT_EQ(x.window_first_actions, y.window_first_actions);
+    EXPECT_EQ(x.window_second_actions, y.window_second_actions);
+    EXPECT_EQ(x.window_first_weights, y.window_first_weights);
+  }
+  EXPECT_EQ(a.env_steps_added(), b.env_steps_added());
+  EXPECT_EQ(a.memory().frames, b.memory().frames);
+  EXPECT_EQ(a.memory().frame_payload_bytes, b.memory().frame_payload_bytes);
+}
+
+TEST_F(ReplayFile, RoundTripMidEpisodeAndContinueIdentically) {
+  for (FrameCompression compression : {FrameCompression::None, FrameCompression::Zstd, FrameCompression::Lz4}) {
+    SCOPED_TRACE(to_string(compression));
+    const ReplayOptions options = small_options(compression);
+    ReplayStore original(options);
+    for (int episode = 0; episode < 5; ++episode) testing::feed_episode(original, episode, 37);
+    // Stop inside episode 5, with a D2 window awaiting its second action.
+    original.begin_episode(testing::make_time_step(options, 5, 0));
+    for (int t = 0; t < 12; t += 4) original.add_agent_step(testing::make_agent_step(options, 5, t, 37));
+
+    const fs::path path = directory_ / "replay.bin";
+    original.save(path);
+    for (const auto& entry : fs::directory_iterator(directory_)) {
+      EXPECT_EQ(entry.path().filename(), "replay.bin") << "a temporary file was left behind";
+    }
+    ReplayStore restored(options);
+    restored.load(path);
+    EXPECT_TRUE(restored.episode_open());
+    expect_same_views(original, restored);
+
+    // Both go on with the rest of episode 5 and another episode.
+    for (ReplayStore* store : {&original, &restored}) {
+      for (int t = 12; t < 37; t += 4) store->add_agent_step(testing::make_agent_step(options, 5, t, 37));
+      testing::feed_episode(*store, 6, 37);
+    }
+    expect_same_views(original, restored);
+    std::mt19937_64 a(3), b(3);
+    TransitionBatch x, y;
+    original.sample(ReplayView::D2, 50, a, x);
+    restored.sample(ReplayView::D2, 50, b, y);
+    EXPECT_EQ(x.obs_pixels, y.obs_pixels);
+  }
+}
+
+TEST_F(ReplayFile, SavingOverAnExistingFileReplacesIt) {
+  const ReplayOptions options = small_options(FrameCompression::Zstd);
+  ReplayStore store(options);
+  testing::feed_episode(store, 0, 20);
+  const fs::path path = directory_ / "replay.bin";
+  store.save(path);
+  testing::feed_episode(store, 1, 20);
+  store.save(path);
+  ReplayStore restored(options);
+  restored.load(path);
+  expect_same_views(store, restored);
+}
+
+TEST_F(ReplayFile, AStoreWithOtherOptionsIsRefusedNamingTheKey) {
+  const ReplayOptions options = small_options(FrameCompression::Zstd);
+  ReplayStore store(options);
+  testing::feed_episode(store, 0, 20);
+  const fs::path path = directory_ / "replay.bin";
+  store.save(path);
+
+  ReplayOptions other = options;
+  other.action_repeat = 8;
+  other.d2_capacity = 70;
+  ReplayStore mismatched(other);
+  try {
+    mismatched.load(path);
+    FAIL() << "no error";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("action_repeat = 4"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("action_repeat = 8"), std::string::npos) << e.what();
+  }
+  ReplayOptions other_capacity = options;
+  other_capacity.d1_capacity = 31;
+  ReplayStore smaller(other_capacity);
+  EXPECT_THROW(smaller.load(path), UsageError);
+}
+
+TEST_F(ReplayFile, TruncatedOrForeignFilesAreRefusedAndLeaveTheStoreEmpty) {
+  const ReplayOptions options = small_options(FrameCompression::Zstd);
+  ReplayStore store(options);
+  testing::feed_episode(store, 0, 40);
+  const fs::path path = directory_ / "replay.bin";
+  store.save(path);
+
+  const auto size = fs::file_size(path);
+  fs::resize_file(path, size - 100);
+  ReplayStore restored(options);
+  testing::feed_episode(restored, 9, 20);
+  try {
+    restored.load(path);
+    FAIL() << "no error";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(restored.d1_size(), 0);
+  EXPECT_EQ(restored.memory().frames, 0);
+  EXPECT_FALSE(restored.episode_open());
+
+  const fs::path foreign = directory_ / "notes.txt";
+  std::ofstream(foreign) << "not a replay store, but long enough to hold a header of some size";
+  EXPECT_THROW(restored.load(foreign), UsageError);
+  EXPECT_THROW(restored.load(directory_ / "missing.bin"), UsageError);
+}
+
+}  // namespace
+}  // namespace skipframe

@@ -1,0 +1,52 @@
+#pragma once
+// Small, fast run configurations for the trainer's tests.
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "core/config.h"
+
+namespace skipframe::testing {
+
+inline std::filesystem::path fresh_run_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("skipframe_training_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+inline std::string slurp(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// A pixel run of a few hundred env steps with small networks and frames: every code path of the
+// method, at a fraction of the paper's cost.
+inline Config tiny_pixel_run(const std::string& method, int seed = 1) {
+  Config config;
+  config.set_string("run.task", "cartpole-swingup");
+  config.set_string("run.method", method);
+  config.set_string("run.obs", "pixels");
+  config.set_int("run.seed", seed);
+  config.set_int("run.env_steps", 400);
+  config.set_int("run.eval_every", 200);
+  config.set_int("run.eval_episodes", 1);
+  config.set_int("run.log_every", 100);
+  config.set_int("env.render_size", 40);
+  config.set_int("env.action_repeat", 8);
+  config.set_int("train.seed_agent_steps", 16);
+  config.set_int("train.batch_size", 8);
+  config.set_int("buffer.d1_capacity", 1000);
+  config.set_int("buffer.d2_capacity", 7000);
+  config.set_int("agent.image_size", 36);
+  config.set_int("agent.hidden_dim", 32);
+  config.set_int("agent.conv_filters", 8);
+  config.set_int("agent.feature_dim", 16);
+  config.set_int("agent.idm_hidden_dim", 32);
+  return config;
+}
+
+}  // namespace skipframe::testing
