@@ -36,8 +36,8 @@ class Agent {
   virtual Metrics update(const TransitionBatch& batch, std::int64_t update_index) = 0;
 
   // One critic-only update (no actor, temperature, IDM or target update): the extra updates drawn
-  // from D2 with pseudo-actions filled in, or from D1 for the plain baseline. Always returns
-  // metrics ("critic_loss", ...): the caller decides how often to call it.
+  // from D2 with pseudo-actions filled in, or from D1 for the plain baseline. Returns metrics
+  // ("critic_loss", ...) on the same interval, counted in critic updates.
   virtual Metrics update_critic(const TransitionBatch& batch) = 0;
 
   // Everything needed to continue training (networks, optimizers, temperature, counters).

@@ -371,7 +371,7 @@ Metrics SacAgent::update(const TransitionBatch& batch, std::int64_t update_index
 
 Metrics SacAgent::update_critic(const TransitionBatch& batch) {
   check_batch(batch, true);
-  MetricsCollector metrics(true);
+  MetricsCollector metrics(critic_updates_ % config_.metrics_interval == 0);
   critic_step(inputs(batch, Transform::Augment, true), metrics);
   return metrics.finish();
 }
@@ -405,7 +405,7 @@ std::vector<double> SacAgent::act(const Observation& observation, ActMode mode) 
 Metrics SacAgent::fit_inverse_dynamics(const TransitionBatch& canonical) {
   if (!idm_) throw std::logic_error("fit_inverse_dynamics: this agent has no inverse dynamics model");
   check_batch(canonical, true);
-  MetricsCollector metrics(true);
+  MetricsCollector metrics(idm_updates_ % config_.metrics_interval == 0);
   idm_step(inputs(canonical, Transform::Augment, true), metrics);
   return metrics.finish();
 }
@@ -440,7 +440,7 @@ Metrics SacAgent::update_critic_with_inferred_actions(TransitionBatch& skipped) 
   // The training input is the evaluation input, so (all with the same online weights, as in the
   // reference): the no-grad next_obs trunk forward gives both the IDM's z' and the TD target's a',
   // and the critic's obs forward with gradient gives the IDM's z (detached).
-  MetricsCollector metrics(true);
+  MetricsCollector metrics(critic_updates_ % config_.metrics_interval == 0);
   const Inputs in = inputs(skipped, Transform::Augment, false);
   torch::Tensor next_trunk, next_z;
   {

@@ -64,7 +64,7 @@ SettingsTable<SacConfig> build_table() {
            "(docs/agents.md)")
       .add("channels_last", &SacConfig::channels_last, "NHWC convolutions (faster with oneDNN)")
       .add("metrics_interval", &SacConfig::metrics_interval, 1, 1 << 30,
-           "updates whose index is a multiple of this return metrics (each costs a device sync)");
+           "full updates whose index (critic-only and IDM steps: whose count) is a multiple of this return metrics; each costs a device sync");
   return t;
 }
 

@@ -23,46 +23,31 @@ const std::array<float, 256>& byte_to_unit() {
   return table;
 }
 
-// One output row of one sample, all channels: out_row[c][x] (NCHW) or out_row[x][c] (NHWC).
-template <typename Out, typename Convert>
-void gather_sample(const std::uint8_t* sample, int channels, int height, int width, const SampleWindow& w, int size,
-                   bool channels_last, std::vector<int>& cols, std::vector<Out>& staging, Out* out, Convert convert) {
-  const std::int64_t plane_in = static_cast<std::int64_t>(height) * width;
-  const std::int64_t plane_out = static_cast<std::int64_t>(size) * size;
-  for (int x = 0; x < size; ++x) cols[x] = std::clamp(w.left + x, w.col_min, w.col_max);
-  const bool contiguous_cols = cols[size - 1] - cols[0] == size - 1;  // no clamping: plain row reads
-  for (int y = 0; y < size; ++y) {
-    const std::int64_t row = static_cast<std::int64_t>(std::clamp(w.top + y, w.row_min, w.row_max)) * width;
-    for (int c = 0; c < channels; ++c) {
-      // NCHW writes straight into the output; NHWC stages the C rows (in L1) and interleaves them.
-      Out* d = channels_last ? staging.data() + static_cast<std::int64_t>(c) * size
-                             : out + c * plane_out + static_cast<std::int64_t>(y) * size;
-      const std::uint8_t* src = sample + c * plane_in + row;
-      if (contiguous_cols) {
-        src += cols[0];
-        for (int x = 0; x < size; ++x) d[x] = convert(src[x]);
-      } else {
-        for (int x = 0; x < size; ++x) d[x] = convert(src[cols[x]]);
-      }
-    }
-    if (channels_last) {
-      Out* d = out + static_cast<std::int64_t>(y) * size * channels;
-      for (int x = 0; x < size; ++x)
-        for (int c = 0; c < channels; ++c) d[x * channels + c] = staging[static_cast<std::size_t>(c) * size + x];
-    }
-  }
-}
-
 template <typename Out, typename Convert>
 void gather_into(const std::vector<const std::uint8_t*>& samples, int channels, int height, int width,
-                 const std::vector<SampleWindow>& windows, int size, bool channels_last, Out* out, Convert convert) {
-  const std::int64_t sample_out = static_cast<std::int64_t>(channels) * size * size;
+                 const std::vector<SampleWindow>& windows, int size, Out* out, Convert convert) {
+  const std::int64_t plane_in = static_cast<std::int64_t>(height) * width;
+  const std::int64_t plane_out = static_cast<std::int64_t>(size) * size;
   at::parallel_for(0, static_cast<std::int64_t>(samples.size()), 1, [&](std::int64_t begin, std::int64_t end) {
     std::vector<int> cols(size);
-    std::vector<Out> staging(static_cast<std::size_t>(channels) * size);
     for (std::int64_t n = begin; n < end; ++n) {
-      gather_sample(samples[n], channels, height, width, windows[n], size, channels_last, cols, staging,
-                    out + n * sample_out, convert);
+      const SampleWindow& w = windows[n];
+      for (int x = 0; x < size; ++x) cols[x] = std::clamp(w.left + x, w.col_min, w.col_max);
+      const bool contiguous_cols = cols[size - 1] - cols[0] == size - 1;  // no clamping: plain row reads
+      for (int c = 0; c < channels; ++c) {
+        const std::uint8_t* plane = samples[n] + c * plane_in;
+        Out* dst = out + (n * channels + c) * plane_out;
+        for (int y = 0; y < size; ++y) {
+          const std::uint8_t* row = plane + static_cast<std::int64_t>(std::clamp(w.top + y, w.row_min, w.row_max)) * width;
+          Out* d = dst + static_cast<std::int64_t>(y) * size;
+          if (contiguous_cols) {
+            const std::uint8_t* s = row + cols[0];
+            for (int x = 0; x < size; ++x) d[x] = convert(s[x]);
+          } else {
+            for (int x = 0; x < size; ++x) d[x] = convert(row[cols[x]]);
+          }
+        }
+      }
     }
   });
 }
@@ -81,24 +66,25 @@ torch::Tensor gather_windows(const std::vector<const std::uint8_t*>& samples, in
   if (windows.size() != samples.size()) {
     throw std::invalid_argument(fmt::format("gather_windows: {} windows for {} samples", windows.size(), samples.size()));
   }
-  const std::int64_t n = static_cast<std::int64_t>(samples.size());
-  // Allocated in memory order, returned as a [N, C, S, S] view.
-  const std::vector<std::int64_t> shape = channels_last ? std::vector<std::int64_t>{n, output_size, output_size, channels}
-                                                        : std::vector<std::int64_t>{n, channels, output_size, output_size};
-  const auto as_nchw = [channels_last](const torch::Tensor& t) { return channels_last ? t.permute({0, 3, 1, 2}) : t; };
+  const std::vector<std::int64_t> shape = {static_cast<std::int64_t>(samples.size()), channels, output_size, output_size};
+  // Rows are gathered plane by plane (contiguous reads and writes); the NHWC interleave is left to
+  // LibTorch's transpose, measured faster here than an interleaving gather (18 vs 25 ms at 2 x 128).
+  const auto layout = [channels_last](const torch::Tensor& t) {
+    return channels_last ? t.contiguous(torch::MemoryFormat::ChannelsLast) : t;
+  };
   if (device.is_cpu()) {
-    // Straight to float on the CPU: one pass instead of crop, convert, scale and transpose.
+    // Straight to float on the CPU: one pass for crop, convert and scale.
     torch::Tensor out = torch::empty(shape, torch::kFloat);
     const auto& table = byte_to_unit();
-    gather_into(samples, channels, height, width, windows, output_size, channels_last, out.data_ptr<float>(),
+    gather_into(samples, channels, height, width, windows, output_size, out.data_ptr<float>(),
                 [&table](std::uint8_t v) { return table[v]; });
-    return as_nchw(out);
+    return layout(out);
   }
   // Accelerators: move the (4x smaller) cropped bytes, convert there.
   torch::Tensor bytes = torch::empty(shape, torch::kUInt8);
-  gather_into(samples, channels, height, width, windows, output_size, channels_last, bytes.data_ptr<std::uint8_t>(),
+  gather_into(samples, channels, height, width, windows, output_size, bytes.data_ptr<std::uint8_t>(),
               [](std::uint8_t v) { return v; });
-  return as_nchw(bytes.to(device).to(torch::kFloat).div_(255.0f));
+  return layout(bytes.to(device).to(torch::kFloat).div_(255.0f));
 }
 
 Augmentation::Augmentation(std::string name, int output_size, std::uint64_t seed)

@@ -58,8 +58,8 @@ class Augmentation {
   std::string rng_state() const;
   void set_rng_state(const std::string& state);
 
-  // Write the output NHWC in memory (a channels-last tensor, still indexed [N, C, S, S]): what
-  // channels-last convolutions read, so the encoder needs no layout copy of its input.
+  // Return NHWC memory (a channels-last tensor, still indexed [N, C, S, S]): what channels-last
+  // convolutions read, so that one conversion per batch serves all the encoder passes over it.
   void set_channels_last(bool channels_last) { channels_last_ = channels_last; }
   bool channels_last() const { return channels_last_; }
 

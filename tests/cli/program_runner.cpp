@@ -1,6 +1,7 @@
 #include "tests/cli/program_runner.h"
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -27,7 +28,10 @@ std::string fresh_temp_dir(const std::string& name) {
 }
 
 ProgramResult run_skipframe(const std::string& arguments) {
-  const std::filesystem::path scratch = fresh_temp_dir("capture_" + std::to_string(std::rand()));
+  // Unique per process and call: ctest runs test processes side by side.
+  static int calls = 0;
+  const std::filesystem::path scratch =
+      fresh_temp_dir("capture_" + std::to_string(::getpid()) + "_" + std::to_string(++calls));
   const std::string command = std::string(SKIPFRAME_BINARY) + " " + arguments + " >" + (scratch / "out").string() +
                               " 2>" + (scratch / "err").string() + " </dev/null";
   const int status = std::system(command.c_str());
