@@ -1,6 +1,7 @@
 // Checkpoints: save and load give back the same store, mid-episode included, so that training
 // resumes exactly; a file that does not fit the store is refused with a message.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -18,9 +19,10 @@ namespace fs = std::filesystem;
 class ReplayFile : public ::testing::Test {
  protected:
   void SetUp() override {
+    // Unique per process: ctest runs tests in parallel, and other checkouts may run them too.
     directory_ = fs::temp_directory_path() /
-                 ("skipframe_replay_file_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-                  "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+                 ("skipframe_replay_file_test_" + std::to_string(::getpid()) + "_" +
+                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(directory_);
     fs::create_directories(directory_);
   }
