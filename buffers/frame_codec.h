@@ -1,12 +1,12 @@
 #pragma once
 // FrameCodec: lossless compression of one frame, optionally against a reference frame.
 //
-// Rendered DMC frames compress poorly on their own (zstd -1: 1.5-1.7x at 100x100, because the
+// Rendered DMC frames compress poorly on their own (zstd: 1.4-1.7x at 100x100, because the
 // skybox's random stars and the floor's anti-aliased grid leave few repeats inside one frame) but
-// very well against a recent frame of the same episode, which shares the background and most of
-// the bodies: 4-20x with zstd (docs/architecture.d/buffers.md has the measurements). So a frame
-// may be encoded with a reference frame as history (zstd's raw-content prefix, lz4's dictionary),
-// and decoding then needs that same reference, raw. The FrameStore picks the references.
+// well against a recent frame of the same episode, which shares the background and most of the
+// bodies: 3.7-26x with zstd (docs/architecture.md, "Replay storage", has the measurements). So a
+// frame may be encoded with a reference frame as history (zstd's raw-content prefix, lz4's
+// dictionary), and decoding then needs that same reference, raw. The FrameStore picks them.
 //
 // One codec owns its compression and decompression contexts and reuses them: encode and decode
 // allocate nothing. It is not thread-safe.

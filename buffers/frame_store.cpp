@@ -192,7 +192,9 @@ void FrameStore::save(BinaryFileWriter& out) const {
 
 void FrameStore::load(BinaryFileReader& in) {
   const std::string file = in.path().string();
-  if (in.read_value<std::uint64_t>() != kFrameStoreTag) usage_error("{} is corrupt: no frame store where one belongs", file);
+  if (in.read_value<std::uint64_t>() != kFrameStoreTag) {
+    usage_error("{} is corrupt: no frame store where one belongs", file);
+  }
   const auto frame_bytes = in.read_value<std::uint64_t>();
   const auto compression = in.read_value<std::int32_t>();
   const auto reference_interval = in.read_value<std::int32_t>();

@@ -89,7 +89,8 @@ void ReplayStore::add_agent_step(const AgentStep& step) {
   const int k = options_.action_repeat;
   const int n = static_cast<int>(step.frames.size());
   if (n < 1 || n > k) {
-    throw std::invalid_argument(fmt::format("ReplayStore::add_agent_step: {} frames in an agent step with action_repeat = {}", n, k));
+    throw std::invalid_argument(
+        fmt::format("ReplayStore::add_agent_step: {} frames in an agent step with action_repeat = {}", n, k));
   }
   if (n < k && !step.last) {
     throw std::invalid_argument(fmt::format("ReplayStore::add_agent_step: {} of {} frames, but only the episode's last "

@@ -1,7 +1,7 @@
 #pragma once
 // ReplayStore: one FrameStore and the two replay buffers of the method as index views over it,
 // D1 (canonical transitions) and D2 (skipped-frame transitions). DESIGN.md "The method", "Exact
-// semantics" and "Memory"; docs/architecture.d/buffers.md has the memory arithmetic.
+// semantics" and "Memory"; docs/architecture.md "Replay storage" has the memory arithmetic.
 //
 // Indices. Within an episode, env step e = 0 is the reset frame o_0 and r_e is the reward of the
 // step that led to o_e. The agent decides at t = 0, K, 2K, ... and repeats a_t for K env steps.

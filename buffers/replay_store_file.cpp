@@ -111,7 +111,9 @@ void ReplayStore::load(const std::filesystem::path& path) {
     episode_.decision_frames_into_episode = in.read_value<std::int32_t>();
     episode_.window_action = in.read_value<std::int64_t>();
     const auto window_size = in.read_value<std::uint32_t>();
-    if (window_size > static_cast<std::uint32_t>(options_.action_repeat)) usage_error("{} is corrupt: window rewards", file);
+    if (window_size > static_cast<std::uint32_t>(options_.action_repeat)) {
+      usage_error("{} is corrupt: window rewards", file);
+    }
     window_rewards_.resize(window_size);
     for (double& reward : window_rewards_) reward = in.read_value<double>();
 

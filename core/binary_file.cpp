@@ -91,7 +91,9 @@ void BinaryFileReader::read(void* data, std::size_t bytes) {
 
 std::string BinaryFileReader::read_string(std::size_t max_bytes) {
   const auto size = read_value<std::uint64_t>();
-  if (size > max_bytes) usage_error("{} is corrupt: a {}-byte string where at most {} are allowed", path_.string(), size, max_bytes);
+  if (size > max_bytes) {
+    usage_error("{} is corrupt: a {}-byte string where at most {} are allowed", path_.string(), size, max_bytes);
+  }
   std::string text(size, '\0');
   read(text.data(), size);
   return text;

@@ -188,7 +188,9 @@ nlohmann::ordered_json run_bench(const BenchBufferArgs& args) {
 
   ReplayStore store(options);
   const bool has_d2 = store.has_d2();
-  auto full = [&] { return store.d1_size() == store.d1_capacity() && (!has_d2 || store.d2_size() == store.d2_capacity()); };
+  auto full = [&] {
+    return store.d1_size() == store.d1_capacity() && (!has_d2 || store.d2_size() == store.d2_capacity());
+  };
   Stopwatch fill_watch, progress_watch;
   std::int64_t agent_steps = 0;
   while (!full()) {
@@ -307,13 +309,15 @@ void print_report(const nlohmann::ordered_json& r) {
              r["render_size"].get<int>(), r["compression"].get<std::string>(), r["reference_interval"].get<int>(),
              r["store_skipped_frames"].get<bool>() ? "all frames" : "decision frames only");
   fmt::print("  D1 {} / {}   D2 {} / {}   frames {}   env steps held {}\n", r["d1_size"].get<std::int64_t>(),
-             r["d1_capacity"].get<std::int64_t>(), r["d2_size"].get<std::int64_t>(), r["d2_capacity"].get<std::int64_t>(),
+             r["d1_capacity"].get<std::int64_t>(), r["d2_size"].get<std::int64_t>(),
+             r["d2_capacity"].get<std::int64_t>(),
              r["frames_held"].get<std::int64_t>(), r["env_steps_held"].get<std::int64_t>());
   fmt::print("  store {:.2f} GiB ({:.0f} bytes/env step; raw frames {:.2f} GiB, {:.1f}x)   peak RSS {:.2f} GiB\n",
              r["store_bytes"].get<double>() / gib, r["bytes_per_env_step"].get<double>(),
              r["raw_frame_bytes"].get<double>() / gib, r["compression_ratio"].get<double>(),
              r["peak_rss_bytes"].get<double>() / gib);
-  fmt::print("  fill {:.0f} env steps/s ({:.1f} s)\n", r["fill_env_steps_per_s"].get<double>(), r["fill_s"].get<double>());
+  fmt::print("  fill {:.0f} env steps/s ({:.1f} s)\n", r["fill_env_steps_per_s"].get<double>(),
+             r["fill_s"].get<double>());
   const auto& ms = r["sample_ms"];
   const auto& cpu = r["sample_cpu_ms"];
   auto d2_text = [](const nlohmann::ordered_json& value) {
@@ -322,8 +326,8 @@ void print_report(const nlohmann::ordered_json& r) {
   fmt::print("  sample {} from D1 {:.2f} ms, from D2 {}, naive stacks {:.2f} ms (wall; load average {:.1f})\n",
              r["batch_size"].get<int>(), ms["d1"].get<double>(), d2_text(ms["d2"]), ms["naive"].get<double>(),
              r["load_average_1m"].get<double>());
-  fmt::print("  sample {} from D1 {:.2f} ms, from D2 {}, naive stacks {:.2f} ms (CPU time)\n", r["batch_size"].get<int>(),
-             cpu["d1"].get<double>(), d2_text(cpu["d2"]), cpu["naive"].get<double>());
+  fmt::print("  sample {} from D1 {:.2f} ms, from D2 {}, naive stacks {:.2f} ms (CPU time)\n",
+             r["batch_size"].get<int>(), cpu["d1"].get<double>(), d2_text(cpu["d2"]), cpu["naive"].get<double>());
   fmt::print("  the naive layout would hold these capacities in {:.1f} GiB\n",
              r["naive_projected_bytes"].get<double>() / gib);
 }

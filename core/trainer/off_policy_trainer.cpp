@@ -132,7 +132,9 @@ TrainingSummary OffPolicyTrainer::run() {
   replay.d1_capacity = s.d1_capacity;
   replay.d2_capacity = s.d2_capacity;
   replay.store_skipped_frames = uses_skipped;
-  replay.compression = parse_frame_compression(s.compression);
+  // Compression applies to pixel frames; state vectors are stored as they are.
+  replay.compression = spec.observation_kind == ObservationKind::Pixels ? parse_frame_compression(s.compression)
+                                                                         : FrameCompression::None;
   ReplayStore store(replay);
   // Methods that never read D2 render only the decision frames: plain SAC does not pay K renders.
   const FrameRendering rendering = uses_skipped ? FrameRendering::All : FrameRendering::LastOnly;

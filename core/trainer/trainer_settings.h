@@ -32,7 +32,7 @@ struct TrainerSettings {
   // ---- buffer ----
   int d1_capacity = 100000;           // canonical transitions (agent steps)
   int d2_capacity = 0;                // skipped-frame transitions; 0 = (K-1) * 100000
-  std::string compression = "none";   // none | lz4 | zstd (pixels)
+  std::string compression = "zstd";   // none | lz4 | zstd (pixels): zstd keeps K = 8 at paper sizes in 2 GiB
   // ---- train ----
   int seed_agent_steps = 1000;        // random-policy agent steps before learning (1000 K env steps)
   int batch_size = 128;               // from each buffer

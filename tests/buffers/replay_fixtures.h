@@ -165,8 +165,9 @@ inline std::vector<ExpectedTransition> expected_d2(int episode, int episode_step
 // Checks one frame of a batch row against the frame (episode, step), byte for byte.
 inline void expect_frame(const ReplayOptions& options, const TransitionBatch& batch, bool next, int row, int j,
                          int episode, int step) {
-  const std::size_t values = options.observation_kind == ObservationKind::Pixels ? options.frame_bytes()
-                                                                                 : static_cast<std::size_t>(options.state_dim);
+  const std::size_t values = options.observation_kind == ObservationKind::Pixels
+                                 ? options.frame_bytes()
+                                 : static_cast<std::size_t>(options.state_dim);
   const std::size_t offset = (static_cast<std::size_t>(row) * options.frame_stack + j) * values;
   if (options.observation_kind == ObservationKind::Pixels) {
     const std::vector<std::uint8_t>& pixels = next ? batch.next_obs_pixels : batch.obs_pixels;
@@ -222,7 +223,8 @@ inline void expect_view(ReplayStore& store, ReplayView view, const std::vector<E
   TransitionBatch batch;
   store.gather(view, all_positions(size), batch);
   for (std::int64_t i = 0; i < size; ++i) {
-    expect_row(store.options(), batch, static_cast<int>(i), expected[static_cast<std::size_t>(i)], view == ReplayView::D2);
+    expect_row(store.options(), batch, static_cast<int>(i), expected[static_cast<std::size_t>(i)],
+               view == ReplayView::D2);
   }
 }
 
