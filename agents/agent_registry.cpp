@@ -14,8 +14,8 @@ namespace {
 
 struct AgentEntry {
   std::string name;
-  std::function<std::vector<SettingDescription>()> settings;
-  std::function<std::unique_ptr<Agent>(const AgentContext&, const AgentBuildOptions&)> make;
+  AgentSettingsDescriber settings;
+  AgentFactory make;
 };
 
 std::unique_ptr<Agent> make_sac(const AgentContext& context, const AgentBuildOptions& options) {
@@ -24,8 +24,10 @@ std::unique_ptr<Agent> make_sac(const AgentContext& context, const AgentBuildOpt
   return std::make_unique<SacAgent>(context, config);
 }
 
-const std::vector<AgentEntry>& registry() {
-  static const std::vector<AgentEntry> entries = {
+// The shipped agents, one line each. A function-local static, so that registrations from other
+// files' static initialisers find it built whatever the initialisation order.
+std::vector<AgentEntry>& registry() {
+  static std::vector<AgentEntry> entries = {
       {"sac", [] { return sac_settings().describe(); }, make_sac},
   };
   return entries;
@@ -39,6 +41,13 @@ const AgentEntry& find(const std::string& name) {
 }
 
 }  // namespace
+
+void register_agent(const std::string& name, AgentSettingsDescriber settings, AgentFactory make) {
+  for (const AgentEntry& entry : registry()) {
+    if (entry.name == name) usage_error("register_agent: an agent named '{}' is already registered", name);
+  }
+  registry().push_back({name, std::move(settings), std::move(make)});
+}
 
 std::vector<std::string> agent_names() {
   std::vector<std::string> names;

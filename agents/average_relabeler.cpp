@@ -4,6 +4,8 @@
 
 #include <stdexcept>
 
+#include "core/phase_profile.h"
+
 namespace skipframe {
 
 void fill_window_average_actions(TransitionBatch& batch) {
@@ -30,6 +32,9 @@ void fill_window_average_actions(TransitionBatch& batch) {
   }
 }
 
-void AverageRelabeler::relabel(TransitionBatch& skipped, Agent&) { fill_window_average_actions(skipped); }
+void AverageRelabeler::relabel(TransitionBatch& skipped, Agent&) {
+  const ScopedPhase phase("relabel");
+  fill_window_average_actions(skipped);
+}
 
 }  // namespace skipframe

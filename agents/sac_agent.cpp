@@ -21,6 +21,7 @@
 #include "augment/augmentation.h"
 #include "augment/augmentation_registry.h"
 #include "core/errors.h"
+#include "core/phase_profile.h"
 
 namespace skipframe {
 
@@ -260,6 +261,7 @@ void SacAgent::critic_step(const Inputs& in, MetricsCollector& metrics) {
 }
 
 void SacAgent::idm_step(const Inputs& in, MetricsCollector& metrics) {
+  const ScopedPhase phase("idm_fit");
   // One encoder forward of [obs; next_obs]: both halves get the IDM's gradient.
   const std::int64_t b = in.obs.size(0);
   const torch::Tensor z = critic_->encoder->forward(in.obs_pair);
@@ -310,6 +312,7 @@ void SacAgent::shared_idm_critic_step(const Inputs& in, bool joint, MetricsColle
 }
 
 void SacAgent::actor_and_alpha_step(const torch::Tensor& obs, MetricsCollector& metrics) {
+  const ScopedPhase phase("actor");
   // One trunk forward serves the actor's and the critic's heads: the reference runs the tied convs
   // twice on the same input with the same weights. Both are detached there; the critic's head
   // gets no gradient we keep, so it runs without one.
@@ -411,6 +414,7 @@ Metrics SacAgent::fit_inverse_dynamics(const TransitionBatch& canonical) {
 }
 
 torch::Tensor SacAgent::pseudo_actions(const TransitionBatch& skipped) {
+  const ScopedPhase phase("relabel");
   torch::NoGradGuard no_grad;
   const std::int64_t b = skipped.batch_size;
   const torch::Tensor z = critic_->encoder->forward(observation_pair(skipped, Transform::Evaluation));
@@ -452,6 +456,7 @@ Metrics SacAgent::update_critic_with_inferred_actions(TransitionBatch& skipped) 
   const torch::Tensor z = critic_->encoder->forward(in.obs);
   torch::Tensor actions;
   {
+    const ScopedPhase phase("relabel");
     torch::NoGradGuard no_grad;
     actions = idm_->forward(z.detach(), next_z);  // pseudo-actions carry no gradient
   }

@@ -20,12 +20,14 @@
 #include "buffers/replay_store.h"
 #include "core/atomic_file.h"
 #include "core/errors.h"
+#include "core/machine_load.h"
 #include "core/process_memory.h"
 #include "core/stopwatch.h"
 #include "core/version.h"
 #include "envs/dmc_env.h"
 #include "envs/random_actions.h"
 #include "experiments/commands.h"
+#include "experiments/cycled_episode.h"
 
 namespace skipframe {
 namespace {
@@ -115,47 +117,6 @@ class NaiveStackReplay {
   std::size_t capacity_;
 };
 
-std::vector<std::vector<std::uint8_t>> render_episode_frames(DmcEnv& env, int frames, std::uint32_t seed) {
-  RandomState random(seed);
-  std::vector<std::vector<std::uint8_t>> out;
-  TimeStep time_step = env.reset(seed);
-  out.push_back(time_step.pixels);
-  while (static_cast<int>(out.size()) < frames) {
-    time_step = time_step.last() ? env.reset() : env.step(uniform_random_action(env.spec(), random));
-    out.push_back(time_step.pixels);
-  }
-  return out;
-}
-
-// One episode's agent steps over the cycled frames: env step e shows rendered[e % n].
-std::vector<AgentStep> build_episode(const EnvSpec& spec, int k, bool with_skipped_pixels,
-                                     const std::vector<std::vector<std::uint8_t>>& rendered, std::uint32_t seed) {
-  RandomState random(seed + 1);
-  std::vector<AgentStep> steps;
-  const int n = static_cast<int>(rendered.size());
-  for (int t = 0; t < spec.episode_steps; t += k) {
-    AgentStep step;
-    step.action = uniform_random_action(spec, random);
-    const int end = std::min(t + k, spec.episode_steps);
-    for (int e = t + 1; e <= end; ++e) {
-      TimeStep frame;
-      frame.type = e == spec.episode_steps ? StepType::Last : StepType::Mid;
-      frame.reward = 0.5;
-      if (with_skipped_pixels || e == end) frame.pixels = rendered[e % n];
-      step.reward += frame.reward;
-      step.frames.push_back(std::move(frame));
-    }
-    step.last = end == spec.episode_steps;
-    steps.push_back(std::move(step));
-  }
-  return steps;
-}
-
-// The 1-minute load average: sampling times on a shared machine mean little without it.
-double load_average() {
-  double loads[3] = {0, 0, 0};
-  return getloadavg(loads, 3) >= 1 ? loads[0] : -1.0;
-}
 
 nlohmann::ordered_json run_bench(const BenchBufferArgs& args) {
   EnvOptions env_options;
@@ -294,7 +255,7 @@ nlohmann::ordered_json run_bench(const BenchBufferArgs& args) {
   cpu_ms["d2"] = has_d2 ? nlohmann::ordered_json(d2_timing.cpu_ms) : nlohmann::ordered_json(nullptr);
   cpu_ms["naive"] = naive_timing.cpu_ms;
   report["sample_cpu_ms"] = cpu_ms;
-  report["load_average_1m"] = load_average();
+  report["load_average_1m"] = load_average_1min();
   report["sample_batches"] = args.batches;
   report["naive_capacity"] = args.naive_capacity;
   report["naive_bytes_per_transition"] = naive_bytes_per_transition;

@@ -2,11 +2,13 @@
 // one task, for each render setting (default, then fast).
 #include <fmt/format.h>
 
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <thread>
 
 #include "core/atomic_file.h"
 #include "core/errors.h"
+#include "core/machine_load.h"
 #include "core/stopwatch.h"
 #include "envs/action_repeat.h"
 #include "envs/dmc_env.h"
@@ -95,6 +97,7 @@ void run_bench_env(const BenchEnvArgs& args) {
   report["frames"] = args.frames;
   report["render_size"] = args.size;
   report["hardware_threads"] = std::thread::hardware_concurrency();
+  report["load_average_1m"] = load_average_1min();
   report["default"] = bench_quality(args, RenderQuality::Default);
   report["fast"] = bench_quality(args, RenderQuality::Fast);
   if (!args.out.empty()) write_file_atomically(args.out, report.dump(2) + "\n");

@@ -1,6 +1,8 @@
 // `skipframe plot DIR... --out FILE.png [--reference CSV ...] [--title T] [--max-env-steps N]
-// [--keep-script]`: learning curves of the runs under DIR..., one panel per task, mean ± 1 std over
-// seeds, with peers' published curves overlaid.
+// [--keep-script] [--preset P]`: learning curves of the runs under DIR..., one panel per task, mean ±
+// 1 std over seeds, with peers' published curves overlaid. With --preset, the preset's figure: only
+// the runs of that preset (task, method and variant), one line per method and variant (fig7-9's
+// variants get their own lines), titled with its description, by default into DIR/<preset>.png.
 #include <fmt/format.h>
 
 #include "core/env_step_text.h"
@@ -9,6 +11,10 @@
 #include "core/reference_curves.h"
 #include "core/run_results.h"
 #include "experiments/commands.h"
+#include "experiments/preset.h"
+
+#include <set>
+#include <tuple>
 
 namespace skipframe {
 namespace {
@@ -20,23 +26,47 @@ struct PlotArgs {
   std::string title;
   std::string max_env_steps;
   bool keep_script = false;
+  std::string preset;
 };
+
+// The runs of `preset`'s grid: a sweep folder may also hold runs of other presets or by hand.
+std::vector<RunResult> runs_of_preset(const std::vector<RunResult>& runs, const Preset& preset) {
+  std::set<std::tuple<std::string, std::string, std::string>> wanted;
+  for (const PresetRun& run : preset.runs) {
+    wanted.emplace(run.config.get_string("run.task"), run.config.get_string("run.method"),
+                   run.config.get_string("run.variant", ""));
+  }
+  std::vector<RunResult> kept;
+  for (const RunResult& run : runs) {
+    if (wanted.count({run.task, run.method, run.variant}) != 0) kept.push_back(run);
+  }
+  if (kept.empty()) usage_error("none of the {} runs found belongs to preset {}", runs.size(), preset.name);
+  return kept;
+}
 
 void run_plot(const PlotArgs& args) {
   LearningCurvePlotOptions options;
+  std::vector<RunResult> loaded = load_runs({args.paths.begin(), args.paths.end()});
   options.out = args.out;
   options.title = args.title;
+  if (!args.preset.empty()) {
+    const Preset preset = load_preset(args.preset);
+    loaded = runs_of_preset(loaded, preset);
+    if (options.title.empty()) options.title = preset.description;
+    if (options.out.empty()) options.out = std::filesystem::path(args.paths.front()) / (preset.name + ".png");
+  }
+  if (options.out.empty()) usage_error("--out is required (or --preset, which writes DIR/<preset>.png)");
   options.keep_script = args.keep_script;
   if (!args.max_env_steps.empty()) {
     options.max_env_steps = parse_env_step(args.max_env_steps, "--max-env-steps");
     if (options.max_env_steps == 0) usage_error("--max-env-steps 0: the x axis must end after step 0");
   }
-  const std::vector<CurveGroup> runs = group_runs(load_runs({args.paths.begin(), args.paths.end()}));
+  const std::vector<CurveGroup> runs = group_runs(loaded);
   const std::vector<CurveGroup> references = load_reference_files(reference_paths(args.references));
   plot_learning_curves(runs, references, options);
   std::size_t seeds = 0;
   for (const CurveGroup& group : runs) seeds += group.seeds.size();
-  fmt::print("wrote {} ({} runs in {} curves)\n", args.out, seeds, runs.size());
+  fmt::print("wrote {} ({} runs in {} curves)\n", options.out.string(), seeds, runs.size());
 }
 
 }  // namespace
@@ -46,7 +76,9 @@ void add_plot_command(CLI::App& app) {
   auto args = std::make_shared<PlotArgs>();
   command->add_option("paths", args->paths, "Run directories or folders holding runs (searched recursively)")
       ->required();
-  command->add_option("--out", args->out, "Output PNG file")->required();
+  command->add_option("--out", args->out, "Output PNG file (required unless --preset)");
+  command->add_option("--preset", args->preset,
+                      "Draw this preset's figure: its runs only, titled with its description (default --out DIR/<preset>.png)");
   // One file per --reference (repeatable, or comma-separated) so that it never swallows the run paths.
   command->add_option("--reference", args->references,
                       "Peer score CSV (drq or DrQ-v2 layout) to overlay on the panels of its tasks; repeatable, or comma-separated")

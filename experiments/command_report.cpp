@@ -1,12 +1,14 @@
-// `skipframe report DIR... [--at 100000,500000] [--markdown] [--reference CSV ...]`: a table of
-// eval return at given env steps, mean ± std over seeds, one row per task and method.
+// `skipframe report DIR... [--at 100000,500000] [--markdown] [--reference CSV ...] [--cost]`: a table
+// of eval return at given env steps, mean ± std over seeds, one row per task and method; with
+// --cost, the runs' wall time per 1e5 training iterations instead (Table 1, cost_report.h).
 #include <fmt/format.h>
 
 #include "core/env_step_text.h"
 #include "core/reference_curves.h"
 #include "core/run_results.h"
-#include "experiments/report_table.h"
 #include "experiments/commands.h"
+#include "experiments/cost_report.h"
+#include "experiments/report_table.h"
 
 namespace skipframe {
 namespace {
@@ -16,9 +18,14 @@ struct ReportArgs {
   std::string at = "100000,500000";
   bool markdown = false;
   std::vector<std::string> references;
+  bool cost = false;
 };
 
 void run_report(const ReportArgs& args) {
+  if (args.cost) {
+    fmt::print("{}", cost_table(measure_run_costs({args.paths.begin(), args.paths.end()}), args.markdown));
+    return;
+  }
   const std::vector<std::int64_t> steps = parse_env_step_list(args.at, "--at");
   const std::vector<CurveGroup> runs = group_runs(load_runs({args.paths.begin(), args.paths.end()}));
   const std::vector<CurveGroup> references = load_reference_files(reference_paths(args.references));
@@ -38,6 +45,8 @@ void add_report_command(CLI::App& app) {
   command->add_option("--reference", args->references,
                       "Peer score CSV (drq or DrQ-v2 layout) whose rows join the table for its tasks; repeatable, or comma-separated")
       ->allow_extra_args(false);
+  command->add_flag("--cost", args->cost,
+                    "Print the runs' wall time per 1e5 training iterations (the table1 preset's table) instead");
   command->callback([args] { run_report(*args); });
 }
 

@@ -1,6 +1,9 @@
 // `skipframe train --task T --method M --obs pixels|states --seed S --env-steps N --out DIR
-//  [--set key=value ...] [--threads N] [--device cpu|cuda] [--config FILE]`
+//  [--set key=value ...] [--threads N] [--device cpu|cuda] [--config FILE] [--video]`
+// `skipframe train --resume DIR`: continue DIR's run from its checkpoint (docs/architecture.md).
 #include <fmt/format.h>
+
+#include <filesystem>
 
 #include "core/errors.h"
 #include "core/output_directory.h"
@@ -18,9 +21,33 @@ struct TrainArgs {
   int threads = -1;
   std::vector<std::string> overrides;
   std::string out;
+  bool video = false;
+  std::string resume;
 };
 
+void print_result(const PreparedRun& run, const TrainingSummary& summary, const std::string& dir) {
+  fmt::print("{} {} {} seed {}: final eval return {:.1f} (best {:.1f}) after {} env steps in {:.0f} s -> {}\n",
+             run.settings.task, run.settings.method, run.settings.obs, run.settings.seed, summary.final_eval_return,
+             summary.best_eval_return, summary.env_steps, summary.wall_s, dir);
+}
+
+void resume_train(const std::string& dir_text) {
+  const std::filesystem::path dir(dir_text);
+  if (!std::filesystem::is_directory(dir)) usage_error("cannot resume {}: no such directory", dir_text);
+  if (!std::filesystem::is_regular_file(dir / "config.toml")) {
+    usage_error("cannot resume {}: it is not a run directory (it has no config.toml)", dir_text);
+  }
+  if (std::filesystem::exists(dir / "summary.json")) {
+    fmt::print("{}: the run has already finished (summary.json is there); nothing to do\n", dir_text);
+    return;
+  }
+  const PreparedRun run = prepare_run(Config::load_file(dir / "config.toml"));
+  print_result(run, resume_run(run, dir), dir_text);
+}
+
 void run_train(const TrainArgs& args) {
+  if (!args.resume.empty()) return resume_train(args.resume);
+  if (args.out.empty()) usage_error("train needs --out DIR (or --resume DIR)");
   // Precedence: --config file, then the flags, then --set (the most specific wins).
   Config config = args.config_file.empty() ? Config() : Config::load_file(args.config_file);
   if (!args.task.empty()) config.set_string("run.task", args.task);
@@ -31,12 +58,10 @@ void run_train(const TrainArgs& args) {
   if (args.env_steps >= 0) config.set_int("run.env_steps", args.env_steps);
   if (args.threads >= 0) config.set_int("run.threads", args.threads);
   for (const std::string& assignment : args.overrides) config.set_from_text(assignment);
+  if (args.video) config.set_bool("run.video", true);
   const PreparedRun run = prepare_run(config);  // all checks before the directory is touched
   prepare_output_directory(args.out, false);
-  const TrainingSummary summary = execute_run(run, args.out);
-  fmt::print("{} {} {} seed {}: final eval return {:.1f} (best {:.1f}) after {} env steps in {:.0f} s -> {}\n",
-             run.settings.task, run.settings.method, run.settings.obs, run.settings.seed, summary.final_eval_return,
-             summary.best_eval_return, summary.env_steps, summary.wall_s, args.out);
+  print_result(run, execute_run(run, args.out), args.out);
 }
 
 }  // namespace
@@ -53,7 +78,15 @@ void add_train_command(CLI::App& app) {
   command->add_option("--threads", args->threads, "LibTorch intra-op threads")->check(CLI::Range(1, 256));
   command->add_option("--device", args->device, "cpu, cuda or cuda:N");
   command->add_option("--set", args->overrides, "Override any setting: key=value (repeatable)");
-  command->add_option("--out", args->out, "Run directory (created; must not hold files)")->required();
+  CLI::Option* out = command->add_option("--out", args->out, "Run directory (created; must not hold files)");
+  command->add_flag("--video", args->video, "Write DIR/videos/eval_<env_step>.mp4 of each evaluation (needs ffmpeg)");
+  CLI::Option* resume = command->add_option(
+      "--resume", args->resume,
+      "Continue the run in DIR from its checkpoint with DIR/config.toml (alone: no other option)");
+  for (CLI::Option* option : command->get_options()) {
+    if (option != resume && option != command->get_help_ptr()) resume->excludes(option);
+  }
+  (void)out;
   command->callback([args] { run_train(*args); });
 }
 

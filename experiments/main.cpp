@@ -26,10 +26,13 @@ int main(int argc, char** argv) {
   skipframe::add_demo_command(app);
   skipframe::add_plot_command(app);
   skipframe::add_report_command(app);
+  skipframe::add_presets_command(app);
+  skipframe::add_sweep_command(app);
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks that print numbers and write JSON");
   bench->require_subcommand(1);
   skipframe::add_bench_env_command(*bench);
   skipframe::add_bench_buffer_command(*bench);
+  skipframe::add_bench_update_command(*bench);
 
   try {
     app.parse(argc, argv);

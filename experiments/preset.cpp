@@ -3,13 +3,18 @@
 #include <algorithm>
 #include <cstdlib>
 
+#include <fmt/format.h>
+
+#include "agents/method_spec.h"
 #include "core/errors.h"
+#include "envs/task_registry.h"
 
 namespace skipframe {
 namespace {
 
 // Keys that describe the grid rather than a run.
-const std::vector<std::string> kGridKeys = {"description", "tasks", "methods", "seeds", "variant", "name"};
+const std::vector<std::string> kGridKeys = {"description", "tasks", "methods", "seeds", "variant", "name",
+                                            "override", "variants", "slurm"};
 
 bool is_grid_key(const std::string& key) {
   const std::string head = key.substr(0, key.find('.'));
@@ -39,6 +44,78 @@ std::vector<std::string> list_or(const Config& table, const std::string& key, co
 std::vector<std::int64_t> int_list_or(const Config& table, const std::string& key,
                                       const std::vector<std::int64_t>& fallback) {
   return table.contains(key) ? table.get_int_list(key) : fallback;
+}
+
+// A name in a preset's list must be a real task or method: a typo would otherwise silently
+// match no run (overrides) or fail only when that run starts (grids).
+void check_names(const std::vector<std::string>& names, const std::vector<std::string>& known,
+                 const std::string& where, const std::string& kind) {
+  for (const std::string& name : names) {
+    if (std::find(known.begin(), known.end(), name) == known.end()) {
+      usage_error("{}: '{}' is not a {} (known: {})", where, name, kind, fmt::join(known, ", "));
+    }
+  }
+}
+
+// Whether the setting at `key` reads as `value` from the command line: strings as they are (TOML
+// text would quote them), numbers by value (1e5 matches 100000).
+bool setting_equals(const Config& config, const std::string& key, const std::string& value) {
+  try {
+    return config.get_string(key) == value;
+  } catch (const UsageError&) {
+    // not a string
+  }
+  const std::string actual = config.value_text(key);
+  if (actual == value) return true;
+  char* end_actual = nullptr;
+  char* end_value = nullptr;
+  const double a = std::strtod(actual.c_str(), &end_actual), v = std::strtod(value.c_str(), &end_value);
+  return *end_actual == '\0' && *end_value == '\0' && !value.empty() && a == v;
+}
+
+struct Override {
+  std::string name;
+  std::vector<std::string> tasks, methods, variants;  // empty: any
+  Config settings;
+  bool matches(const std::string& task, const std::string& method, const std::string& variant) const {
+    auto in = [](const std::vector<std::string>& list, const std::string& value) {
+      return list.empty() || std::find(list.begin(), list.end(), value) != list.end();
+    };
+    return in(tasks, task) && in(methods, method) && in(variants, variant);
+  }
+};
+
+std::vector<Override> read_overrides(const Config& preset, const std::string& name,
+                                     const std::vector<std::string>& variant_names) {
+  std::vector<Override> overrides;
+  std::vector<std::string> names;
+  for (const std::string& key : preset.keys()) {
+    if (key.rfind("override.", 0) != 0) continue;
+    const std::string rest = key.substr(9);
+    const std::string label = rest.substr(0, rest.find('.'));
+    if (rest.find('.') == std::string::npos) {
+      usage_error("preset {}: '{}' must be a table ([override.{}] with tasks/methods/variants and settings)", name, key,
+                  label);
+    }
+    if (std::find(names.begin(), names.end(), label) == names.end()) names.push_back(label);
+  }
+  std::sort(names.begin(), names.end());
+  for (const std::string& label : names) {
+    const Config table = preset.get_table("override." + label);
+    const std::string where = fmt::format("preset {} [override.{}]", name, label);
+    Override entry;
+    entry.name = label;
+    entry.tasks = list_or(table, "tasks", {});
+    entry.methods = list_or(table, "methods", {});
+    entry.variants = list_or(table, "variants", {});
+    check_names(entry.tasks, task_names(), where + " tasks", "task");
+    check_names(entry.methods, method_names(), where + " methods", "method");
+    check_names(entry.variants, variant_names, where + " variants", "variant of this preset");
+    entry.settings = run_settings(table);
+    if (entry.settings.keys().empty()) usage_error("{}: sets nothing", where);
+    overrides.push_back(std::move(entry));
+  }
+  return overrides;
 }
 
 }  // namespace
@@ -73,26 +150,44 @@ Preset load_preset(const std::string& name_or_path) {
 Preset expand_preset(const Config& preset, const std::string& name) {
   Preset result;
   result.name = name;
+  result.source = preset;
   result.description = preset.get_string("description", "");
   const std::vector<std::string> tasks = list_or(preset, "tasks", {});
   const std::vector<std::string> methods = list_or(preset, "methods", {});
   const std::vector<std::int64_t> seeds = int_list_or(preset, "seeds", {1});
   if (tasks.empty()) usage_error("preset {}: 'tasks' must list at least one task", name);
   if (methods.empty()) usage_error("preset {}: 'methods' must list at least one method", name);
+  check_names(tasks, task_names(), fmt::format("preset {} tasks", name), "task");
+  check_names(methods, method_names(), fmt::format("preset {} methods", name), "method");
   const Config shared = run_settings(preset);
   std::vector<Config> variants = preset.get_table_list("variant");
   const bool labelled = !variants.empty();
   if (!labelled) variants.emplace_back();
+  std::vector<std::string> variant_names;
   for (const Config& variant : variants) {
     const std::string label = variant.get_string("name", "");
     if (labelled && label.empty()) usage_error("preset {}: every [[variant]] needs a name", name);
-    const Config overrides = run_settings(variant);
+    if (std::find(variant_names.begin(), variant_names.end(), label) != variant_names.end()) {
+      usage_error("preset {}: two variants are named '{}'", name, label);
+    }
+    variant_names.push_back(label);
+  }
+  const std::vector<Override> overrides = read_overrides(preset, name, variant_names);
+  for (const Config& variant : variants) {
+    const std::string label = variant.get_string("name", "");
+    const Config variant_settings = run_settings(variant);
+    const std::string where = fmt::format("preset {} variant '{}'", name, label);
+    check_names(list_or(variant, "tasks", {}), task_names(), where + " tasks", "task");
+    check_names(list_or(variant, "methods", {}), method_names(), where + " methods", "method");
     for (const std::string& task : list_or(variant, "tasks", tasks)) {
       for (const std::string& method : list_or(variant, "methods", methods)) {
         for (const std::int64_t seed : int_list_or(variant, "seeds", seeds)) {
           PresetRun run;
           run.config = shared;
-          run.config.merge_from(overrides);
+          run.config.merge_from(variant_settings);
+          for (const Override& entry : overrides) {
+            if (entry.matches(task, method, label)) run.config.merge_from(entry.settings);
+          }
           run.config.set_string("run.task", task);
           run.config.set_string("run.method", method);
           run.config.set_int("run.seed", seed);
@@ -116,10 +211,7 @@ std::vector<PresetRun> filter_runs(const std::vector<PresetRun>& runs, const std
         usage_error("--only '{}' is not key=value (e.g. --only run.task=cheetah-run)", filter);
       }
       const std::string key = filter.substr(0, equals), value = filter.substr(equals + 1);
-      const std::string actual = run.config.contains(key) ? run.config.value_text(key) : "";
-      const std::string unquoted =
-          actual.size() >= 2 && actual.front() == '"' && actual.back() == '"' ? actual.substr(1, actual.size() - 2) : actual;
-      keep = keep && unquoted == value;
+      keep = keep && run.config.contains(key) && setting_equals(run.config, key, value);
     }
     if (keep) kept.push_back(run);
   }

@@ -11,8 +11,16 @@
 //   name = "K=2"                     # labels the runs (run.variant)
 //   methods = ["sac_idm"]            # optional: narrows tasks / methods / seeds for this variant
 //   env = { action_repeat = 2 }      # settings for this variant's runs
+//   [override.NAME]                  # optional: settings for the runs that match, without a label
+//   tasks = ["reach-duplo"]          #   (per-task learning rates, budgets, ...); each of tasks,
+//   methods = ["sac_idm"]            #   methods and variants narrows the match when present
+//   agent = { critic_lr = 1e-4 }
+//   [slurm]                          # optional: resources for `sweep --slurm` (mem = "8G", ...)
 //
-// Without [[variant]] the grid runs once with no variant label.
+// Without [[variant]] the grid runs once with no variant label. A run's settings are, from the
+// least to the most specific: the preset's, its variant's, then every matching override in name
+// order. Overrides are named tables rather than a list so that a child preset adds to (or
+// replaces by name) its parent's instead of replacing them all: lists are replaced whole.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -30,6 +38,7 @@ struct Preset {
   std::string name;
   std::string description;
   std::vector<PresetRun> runs;
+  Config source;  // the preset itself, its `extends` chain resolved (what a sweep records)
 };
 
 // The folder the shipped presets live in (SKIPFRAME_PRESET_DIR overrides it).

@@ -4,6 +4,7 @@
 // and `sweep`.
 #include <filesystem>
 
+#include "agents/method.h"
 #include "core/config.h"
 #include "core/trainer/off_policy_trainer.h"
 
@@ -17,7 +18,21 @@ struct PreparedRun {
 // UsageError for unknown keys, bad values or settings that cannot run.
 PreparedRun prepare_run(const Config& config);
 
+// The method's spec with the run's method.* overrides and M.
+MethodSpec method_spec_for(const TrainerSettings& settings);
+// What the run's agent is built for: the observation layout (frame stack), actions, device, seed.
+AgentContext agent_context_for(const TrainerSettings& settings, const EnvSpec& spec);
+// The run's agent and relabeler, built from its resolved settings (call apply_torch_runtime first).
+Method build_method(const PreparedRun& run, const EnvSpec& spec);
+
 // Writes DIR/config.toml and trains into DIR (which must exist and hold no earlier run).
 TrainingSummary execute_run(const PreparedRun& run, const std::filesystem::path& dir);
+
+// Continues the run in DIR (`run` prepared from DIR/config.toml) from its checkpoint to the end,
+// exactly as the uninterrupted run would have gone on. Without a checkpoint (killed before its
+// first) the run starts again from scratch: eval.csv, train.csv and videos/ are removed first. A
+// checkpoint that is incomplete, corrupt or of other settings is a UsageError, and DIR is left
+// as it was. Finished runs (summary.json) are the caller's to recognise.
+TrainingSummary resume_run(const PreparedRun& run, const std::filesystem::path& dir);
 
 }  // namespace skipframe

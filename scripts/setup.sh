@@ -14,6 +14,8 @@ packages=(
   libpng-dev libzstd-dev liblz4-dev libgtest-dev libbenchmark-dev
   # plots and videos
   gnuplot-nox ffmpeg fonts-dejavu-core
+  # `sweep --slurm`'s test starts a single-node Slurm (auth/none: munge is installed but not used)
+  slurm-wlm munge
 )
 
 missing=()

@@ -7,21 +7,33 @@
 #include "buffers/observation_stacker.h"
 
 namespace skipframe {
-
 EvaluationResult evaluate(Agent& agent, Env& env, int action_repeat, int frame_stack, int episodes,
-                          std::uint32_t seed) {
+                          std::uint32_t seed, const FrameRecorder& record) {
   ActionRepeat repeat(env, action_repeat);
   ObservationStacker stacker(env.spec(), frame_stack);
   std::vector<double> returns;
   returns.reserve(episodes);
+  std::vector<std::uint8_t> rendered;
+  const auto record_frame = [&](const TimeStep& time_step) {
+    if (time_step.pixels.empty()) {
+      rendered = env.render();  // state observations: render from the env's camera
+      record(rendered.data());
+    } else {
+      record(time_step.pixels.data());
+    }
+  };
   for (int episode = 0; episode < episodes; ++episode) {
-    stacker.reset(episode == 0 ? repeat.reset(seed) : repeat.reset());
+    const bool recording = episode == 0 && record;
+    const TimeStep first = episode == 0 ? repeat.reset(seed) : repeat.reset();
+    if (recording) record_frame(first);
+    stacker.reset(first);
     double episode_return = 0.0;
     bool last = false;
     while (!last) {
       const AgentStep step = repeat.step(agent.act(stacker.observation(), ActMode::Mean), FrameRendering::LastOnly);
       episode_return += step.reward;
       last = step.last;
+      if (recording) record_frame(step.final_frame());
       if (!last) stacker.push(step.final_frame());
     }
     returns.push_back(episode_return);

@@ -2,6 +2,7 @@
 // Evaluation: episodes on a separate environment instance with the deterministic (mean) action,
 // rendering decision frames only.
 #include <cstdint>
+#include <functional>
 
 #include "agents/agent.h"
 #include "envs/action_repeat.h"
@@ -20,7 +21,13 @@ struct EvaluationResult {
 // Runs `episodes` full episodes. The environment is reseeded with `seed` first, so every
 // evaluation of a run starts from the same initial states (comparable over training, and
 // independent of when the evaluation happens, which keeps resumed runs identical).
+//
+// With `record`, the first episode's decision frames go to it (the reset frame, then the final
+// frame of every agent step: what the agent sees, no extra render in pixel mode), rendered from
+// the env's camera in state mode. Rendering never changes the episode: the returns are the same
+// with or without it.
+using FrameRecorder = std::function<void(const std::uint8_t* chw)>;
 EvaluationResult evaluate(Agent& agent, Env& env, int action_repeat, int frame_stack, int episodes,
-                          std::uint32_t seed);
+                          std::uint32_t seed, const FrameRecorder& record = {});
 
 }  // namespace skipframe

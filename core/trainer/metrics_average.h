@@ -5,6 +5,7 @@
 #include <string>
 
 #include "agents/agent.h"
+#include "core/binary_file.h"
 
 namespace skipframe {
 
@@ -24,6 +25,26 @@ class MetricsAverage {
     return found == sums_.end() || found->second.count == 0 ? std::nan("") : found->second.total / found->second.count;
   }
   void clear() { sums_.clear(); }
+
+  // Checkpoints: the sums as they are, so a resumed run's next train.csv row is the same.
+  void save(BinaryFileWriter& out) const {
+    out.write_value<std::uint32_t>(static_cast<std::uint32_t>(sums_.size()));
+    for (const auto& [key, sum] : sums_) {
+      out.write_string(key);
+      out.write_value(sum.total);
+      out.write_value(sum.count);
+    }
+  }
+  void load(BinaryFileReader& in) {
+    sums_.clear();
+    const auto count = in.read_value<std::uint32_t>();
+    for (std::uint32_t i = 0; i < count && i < 4096; ++i) {
+      const std::string key = in.read_string(4096);
+      Sum& sum = sums_[key];
+      sum.total = in.read_value<double>();
+      sum.count = in.read_value<long>();
+    }
+  }
 
  private:
   struct Sum {

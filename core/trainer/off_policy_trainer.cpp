@@ -7,15 +7,20 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include <fstream>
+#include <optional>
+#include <sstream>
+
 #include "buffers/observation_stacker.h"
 #include "buffers/replay_store.h"
 #include "core/atomic_file.h"
+#include "core/binary_file.h"
 #include "core/csv_log.h"
 #include "core/errors.h"
-#include "core/stopwatch.h"
+#include "core/trainer/checkpoint.h"
 #include "core/trainer/evaluator.h"
-#include "core/trainer/metrics_average.h"
 #include "core/version.h"
+#include "core/video_writer.h"
 #include "envs/action_repeat.h"
 #include "envs/random_actions.h"
 
@@ -26,6 +31,9 @@ namespace {
 constexpr std::uint32_t kEvalSeedOffset = 100000;
 constexpr std::uint32_t kSeedActionStream = 1;
 constexpr std::uint64_t kSamplingStream = 2;
+
+constexpr char kStateTag[] = "skipframe trainer state";
+constexpr std::uint32_t kStateVersion = 1;
 
 const std::vector<std::string> kEvalColumns = {"env_step", "episode_return_mean", "episode_return_std",
                                                "episode_return_min", "episode_return_max", "wall_s", "updates"};
@@ -73,6 +81,45 @@ std::string format_duration(double seconds) {
   return fmt::format("{}s", s);
 }
 
+std::string engine_text(const std::mt19937_64& engine) {
+  std::ostringstream out;
+  out << engine;
+  return out.str();
+}
+
+void engine_from_text(std::mt19937_64& engine, const std::string& text, const std::string& file) {
+  std::istringstream in(text);
+  in >> engine;
+  if (in.fail()) usage_error("{} is corrupt: the sampler's generator state does not parse", file);
+}
+
+template <typename T>
+void write_vector(BinaryFileWriter& out, const std::vector<T>& values) {
+  out.write_value<std::uint64_t>(values.size());
+  if (!values.empty()) out.write(values.data(), values.size() * sizeof(T));
+}
+
+template <typename T>
+std::vector<T> read_vector(BinaryFileReader& in, std::uint64_t max_count) {
+  const auto count = in.read_value<std::uint64_t>();
+  if (count > max_count) usage_error("{} is corrupt: a list of {} values where at most {} fit", in.path().string(), count, max_count);
+  std::vector<T> values(count);
+  if (count > 0) in.read(values.data(), count * sizeof(T));
+  return values;
+}
+
+// The first key whose value differs between two configs, as "key = a there, b here".
+std::string first_difference(const Config& saved, const Config& current) {
+  std::vector<std::string> keys = saved.keys();
+  for (const std::string& key : current.keys()) keys.push_back(key);
+  for (const std::string& key : keys) {
+    const std::string there = saved.contains(key) ? saved.value_text(key) : "(absent)";
+    const std::string here = current.contains(key) ? current.value_text(key) : "(absent)";
+    if (there != here) return fmt::format("{} = {} in the checkpoint, {} now", key, there, here);
+  }
+  return "their texts differ";
+}
+
 }  // namespace
 
 TrainerSettings resolve_trainer_settings(TrainerSettings s, const EnvSpec& spec, int method_extra_updates) {
@@ -106,6 +153,18 @@ void check_trainer_settings(const TrainerSettings& s, const EnvSpec& spec, bool 
   }
 }
 
+ReplayOptions trainer_replay_options(const TrainerSettings& s, const EnvSpec& spec, bool uses_skipped_frames) {
+  ReplayOptions replay = replay_options_for(spec, s.action_repeat);
+  replay.frame_stack = s.frame_stack;
+  replay.d1_capacity = s.d1_capacity;
+  replay.d2_capacity = s.d2_capacity;
+  replay.store_skipped_frames = uses_skipped_frames;
+  // Compression applies to pixel frames; state vectors are stored as they are.
+  replay.compression = spec.observation_kind == ObservationKind::Pixels ? parse_frame_compression(s.compression)
+                                                                         : FrameCompression::None;
+  return replay;
+}
+
 EnvOptions env_options_for(const TrainerSettings& settings) {
   EnvOptions options;
   options.observation_kind = parse_observation_kind(settings.obs);
@@ -114,166 +173,366 @@ EnvOptions env_options_for(const TrainerSettings& settings) {
   return options;
 }
 
+
 OffPolicyTrainer::OffPolicyTrainer(const TrainerSettings& settings, Agent& agent, Relabeler& relabeler,
-                                   const std::filesystem::path& run_dir)
-    : settings_(settings), agent_(agent), relabeler_(relabeler), run_dir_(run_dir) {}
-
-TrainingSummary OffPolicyTrainer::run() {
+                                   const std::filesystem::path& run_dir, TrainerOptions options)
+    : settings_(settings),
+      agent_(agent),
+      relabeler_(relabeler),
+      run_dir_(run_dir),
+      options_(std::move(options)),
+      seed_actions_(static_cast<std::uint32_t>(settings.seed) + kSeedActionStream),
+      sampler_(static_cast<std::uint64_t>(settings.seed) + kSamplingStream) {
   const TrainerSettings& s = settings_;
-  const Stopwatch wall;
-  const auto env = make_env(s.task, env_options_for(s));
-  const auto eval_env = make_env(s.task, env_options_for(s));
-  const EnvSpec& spec = env->spec();
-  ActionRepeat repeat(*env, s.action_repeat);
+  if (s.video) video_encoder_ = std::make_unique<VideoEncoder>(find_video_encoder());
+  env_ = make_env(s.task, env_options_for(s));
+  eval_env_ = make_env(s.task, env_options_for(s));
+  repeat_ = std::make_unique<ActionRepeat>(*env_, s.action_repeat);
+  uses_skipped_ = relabeler_.uses_skipped_frames();
+  store_ = std::make_unique<ReplayStore>(trainer_replay_options(s, env_->spec(), uses_skipped_));
+  stacker_ = std::make_unique<ObservationStacker>(env_->spec(), s.frame_stack);
+}
 
-  const bool uses_skipped = relabeler_.uses_skipped_frames();
-  ReplayOptions replay = replay_options_for(spec, s.action_repeat);
-  replay.frame_stack = s.frame_stack;
-  replay.d1_capacity = s.d1_capacity;
-  replay.d2_capacity = s.d2_capacity;
-  replay.store_skipped_frames = uses_skipped;
-  // Compression applies to pixel frames; state vectors are stored as they are.
-  replay.compression = spec.observation_kind == ObservationKind::Pixels ? parse_frame_compression(s.compression)
-                                                                         : FrameCompression::None;
-  ReplayStore store(replay);
-  // Methods that never read D2 render only the decision frames: plain SAC does not pay K renders.
-  const FrameRendering rendering = uses_skipped ? FrameRendering::All : FrameRendering::LastOnly;
+OffPolicyTrainer::~OffPolicyTrainer() = default;
 
-  CsvLog eval_log(run_dir_ / "eval.csv", kEvalColumns);
-  CsvLog train_log(run_dir_ / "train.csv", train_columns());
-
-  RandomState seed_actions(static_cast<std::uint32_t>(s.seed) + kSeedActionStream);
-  std::mt19937_64 sampler(static_cast<std::uint64_t>(s.seed) + kSamplingStream);
-  ObservationStacker stacker(spec, s.frame_stack);
-  TransitionBatch d1_batch, d2_batch, extra_batch;
-  MetricsAverage metrics;
-
+TrainingSummary OffPolicyTrainer::summary() const {
   TrainingSummary summary;
-  summary.best_eval_return = -std::numeric_limits<double>::infinity();
-  std::int64_t episodes = 0, next_eval = 0, next_log = s.log_every, last_eval_step = -1;
-  double episode_return = 0.0, returns_since_log = 0.0;
-  int episodes_since_log = 0;
-  Stopwatch since_progress, since_log;
-  std::int64_t env_steps_at_log = 0;
+  summary.final_eval_return = counters_.final_eval_return;
+  summary.best_eval_return = counters_.best_eval_return;
+  summary.env_steps = counters_.env_steps;
+  summary.agent_steps = counters_.agent_steps;
+  summary.updates = counters_.updates;
+  summary.wall_s = wall_seconds();
+  return summary;
+}
 
-  auto run_evaluation = [&] {
-    const EvaluationResult result = evaluate(agent_, *eval_env, s.action_repeat, s.frame_stack, s.eval_episodes,
-                                             static_cast<std::uint32_t>(s.seed) + kEvalSeedOffset);
-    eval_log.write({static_cast<double>(summary.env_steps), result.return_mean, result.return_std, result.return_min,
-                    result.return_max, wall.seconds(), static_cast<double>(summary.updates)});
-    summary.final_eval_return = result.return_mean;
-    summary.best_eval_return = std::max(summary.best_eval_return, result.return_mean);
-    last_eval_step = summary.env_steps;
-    fmt::print(stderr, "[{}] eval at env step {}: return {:.1f} ± {:.1f}\n", s.task, summary.env_steps,
-               result.return_mean, result.return_std);
-  };
+void OffPolicyTrainer::start_episode() {
+  episode_start_random_ = env_->random().serialize();
+  episode_actions_.clear();
+  const TimeStep first = repeat_->reset();
+  env_state_ = first.state;
+  stacker_->reset(first);
+  store_->begin_episode(first);
+  counters_.episode_return = 0.0;
+}
 
-  auto start_episode = [&](const TimeStep& first) {
-    stacker.reset(first);
-    store.begin_episode(first);
-    episode_return = 0.0;
-  };
-
-  auto update = [&] {
-    store.sample_d1(s.batch_size, sampler, d1_batch);
-    metrics.add(agent_.update(d1_batch, summary.agent_steps));
-    ++summary.updates;
-    for (int m = 0; m < s.extra_updates; ++m) {
-      if (uses_skipped) {
-        store.sample_d2(s.batch_size, sampler, d2_batch);
-        metrics.add(relabeler_.update_critic_on_skipped(d2_batch, agent_), "extra_");
-        metrics.add("pseudo_action_distance", distance_to_window_average(d2_batch));
-      } else {
-        store.sample_d1(s.batch_size, sampler, extra_batch);
-        metrics.add(agent_.update_critic(extra_batch), "extra_");
-      }
-      ++summary.updates;
-    }
-  };
-
-  auto pretrain_inverse_dynamics = [&] {
-    for (int i = 0; i < s.idm_pretrain_steps; ++i) {
-      store.sample_d1(s.batch_size, sampler, d1_batch);
-      metrics.add(relabeler_.fit(d1_batch, agent_));
-    }
-  };
-
-  auto write_train_row = [&] {
-    std::vector<double> row = {static_cast<double>(summary.env_steps), static_cast<double>(summary.agent_steps),
-                               static_cast<double>(summary.updates), static_cast<double>(episodes),
-                               episodes_since_log > 0 ? returns_since_log / episodes_since_log : std::nan("")};
-    for (const std::string& column : kTrainMetricColumns) row.push_back(metrics.mean(column));
-    const double seconds = since_log.seconds();
-    row.push_back(static_cast<double>(store.d1_size()));
-    row.push_back(static_cast<double>(store.has_d2() ? store.d2_size() : 0));
-    row.push_back(seconds > 0 ? (summary.env_steps - env_steps_at_log) / seconds : 0.0);
-    row.push_back(wall.seconds());
-    train_log.write(row);
-    metrics.clear();
-    returns_since_log = 0.0;
-    episodes_since_log = 0;
-    env_steps_at_log = summary.env_steps;
-    since_log.restart();
-  };
-
-  start_episode(repeat.reset(static_cast<std::uint32_t>(s.seed)));
+void OffPolicyTrainer::start_fresh() {
+  const TrainerSettings& s = settings_;
+  eval_log_ = std::make_unique<CsvLog>(run_dir_ / "eval.csv", kEvalColumns);
+  train_log_ = std::make_unique<CsvLog>(run_dir_ / "train.csv", train_columns());
+  counters_ = Counters{};
+  counters_.best_eval_return = -std::numeric_limits<double>::infinity();
+  counters_.next_log = s.log_every;
+  counters_.next_checkpoint = s.checkpoint_every > 0 ? s.checkpoint_every : std::numeric_limits<std::int64_t>::max();
+  env_->random().seed(static_cast<std::uint32_t>(s.seed));  // reset(seed) is seed() + reset()
+  start_episode();
   run_evaluation();
-  next_eval = s.eval_every;
-  while (summary.env_steps < s.env_steps) {
-    const bool seeding = summary.agent_steps < s.seed_agent_steps;
-    const std::vector<double> action =
-        seeding ? uniform_random_action(spec, seed_actions) : agent_.act(stacker.observation(), ActMode::Sample);
-    const AgentStep step = repeat.step(action, rendering);
-    store.add_agent_step(step);
-    summary.env_steps += static_cast<std::int64_t>(step.frames.size());
-    ++summary.agent_steps;
-    episode_return += step.reward;
-    if (!step.last) stacker.push(step.final_frame());
+  counters_.next_eval = s.eval_every;
+}
 
-    if (summary.agent_steps == s.seed_agent_steps && relabeler_.needs_inverse_dynamics()) pretrain_inverse_dynamics();
-    if (summary.agent_steps > s.seed_agent_steps) update();
+void OffPolicyTrainer::agent_step() {
+  const TrainerSettings& s = settings_;
+  const bool seeding = counters_.agent_steps < s.seed_agent_steps;
+  const std::vector<double> action = seeding ? uniform_random_action(env_->spec(), seed_actions_)
+                                             : agent_.act(stacker_->observation(), ActMode::Sample);
+  // Methods that never read D2 render only the decision frames: plain SAC does not pay K renders.
+  const AgentStep step = repeat_->step(action, uses_skipped_ ? FrameRendering::All : FrameRendering::LastOnly);
+  episode_actions_.push_back(action);
+  env_state_ = step.final_frame().state;
+  store_->add_agent_step(step);
+  counters_.env_steps += static_cast<std::int64_t>(step.frames.size());
+  ++counters_.agent_steps;
+  counters_.episode_return += step.reward;
+  if (!step.last) stacker_->push(step.final_frame());
 
-    if (step.last) {
-      ++episodes;
-      returns_since_log += episode_return;
-      ++episodes_since_log;
-      start_episode(repeat.reset());
+  if (counters_.agent_steps == s.seed_agent_steps && relabeler_.needs_inverse_dynamics()) pretrain_inverse_dynamics();
+  if (counters_.agent_steps > s.seed_agent_steps) update();
+
+  if (step.last) {
+    ++counters_.episodes;
+    counters_.returns_since_log += counters_.episode_return;
+    ++counters_.episodes_since_log;
+    start_episode();
+  }
+}
+
+void OffPolicyTrainer::update() {
+  const TrainerSettings& s = settings_;
+  store_->sample_d1(s.batch_size, sampler_, d1_batch_);
+  metrics_.add(agent_.update(d1_batch_, counters_.agent_steps));
+  ++counters_.updates;
+  for (int m = 0; m < s.extra_updates; ++m) {
+    if (uses_skipped_) {
+      store_->sample_d2(s.batch_size, sampler_, d2_batch_);
+      metrics_.add(relabeler_.update_critic_on_skipped(d2_batch_, agent_), "extra_");
+      metrics_.add("pseudo_action_distance", distance_to_window_average(d2_batch_));
+    } else {
+      store_->sample_d1(s.batch_size, sampler_, extra_batch_);
+      metrics_.add(agent_.update_critic(extra_batch_), "extra_");
     }
-    if (summary.env_steps >= next_log) {
-      write_train_row();
-      while (next_log <= summary.env_steps) next_log += s.log_every;
-    }
-    if (summary.env_steps >= next_eval) {
-      run_evaluation();
-      while (next_eval <= summary.env_steps) next_eval += s.eval_every;
-    }
-    if (since_progress.seconds() >= 10.0) {
-      const double rate = summary.env_steps / wall.seconds();
-      fmt::print(stderr, "[{}] env step {}/{} ({:.0f}%) | {:.0f} env steps/s | ETA {} | last eval {:.1f}\n", s.task,
-                 summary.env_steps, s.env_steps, 100.0 * summary.env_steps / s.env_steps, rate,
-                 format_duration((s.env_steps - summary.env_steps) / rate), summary.final_eval_return);
-      since_progress.restart();
+    ++counters_.updates;
+  }
+}
+
+void OffPolicyTrainer::pretrain_inverse_dynamics() {
+  for (int i = 0; i < settings_.idm_pretrain_steps; ++i) {
+    store_->sample_d1(settings_.batch_size, sampler_, d1_batch_);
+    metrics_.add(relabeler_.fit(d1_batch_, agent_));
+  }
+}
+
+void OffPolicyTrainer::write_train_row() {
+  Counters& c = counters_;
+  std::vector<double> row = {static_cast<double>(c.env_steps), static_cast<double>(c.agent_steps),
+                             static_cast<double>(c.updates), static_cast<double>(c.episodes),
+                             c.episodes_since_log > 0 ? c.returns_since_log / c.episodes_since_log : std::nan("")};
+  for (const std::string& column : kTrainMetricColumns) row.push_back(metrics_.mean(column));
+  const double seconds = since_log_.seconds();
+  row.push_back(static_cast<double>(store_->d1_size()));
+  row.push_back(static_cast<double>(store_->has_d2() ? store_->d2_size() : 0));
+  row.push_back(seconds > 0 ? (c.env_steps - c.env_steps_at_log) / seconds : 0.0);
+  row.push_back(wall_seconds());
+  train_log_->write(row);
+  c.train_rows = train_log_->rows();
+  metrics_.clear();
+  c.returns_since_log = 0.0;
+  c.episodes_since_log = 0;
+  c.env_steps_at_log = c.env_steps;
+  since_log_.restart();
+}
+
+void OffPolicyTrainer::run_evaluation() {
+  const TrainerSettings& s = settings_;
+  Counters& c = counters_;
+  std::unique_ptr<VideoWriter> video;
+  FrameRecorder record;
+  std::filesystem::path video_path;
+  if (video_encoder_) {
+    const EnvSpec& spec = eval_env_->spec();
+    std::filesystem::create_directories(run_dir_ / "videos");
+    video_path = run_dir_ / "videos" / fmt::format("eval_{}.mp4", c.env_steps);
+    // State observations have no image size in the spec: the env renders at env.render_size.
+    const int width = spec.image_width > 0 ? spec.image_width : s.render_size;
+    const int height = spec.image_height > 0 ? spec.image_height : s.render_size;
+    // Decision frames, at the rate the agent decides.
+    video = std::make_unique<VideoWriter>(video_path, width, height, 1.0 / (spec.control_timestep * s.action_repeat),
+                                          *video_encoder_);
+    record = [&video](const std::uint8_t* chw) { video->add_frame_chw(chw); };
+  }
+  const EvaluationResult result = evaluate(agent_, *eval_env_, s.action_repeat, s.frame_stack, s.eval_episodes,
+                                           static_cast<std::uint32_t>(s.seed) + kEvalSeedOffset, record);
+  if (video && video->frames() > 0) {
+    try {
+      video->finish();
+    } catch (const UsageError& e) {
+      fmt::print(stderr, "[{}] warning: no video at env step {}: {}\n", s.task, c.env_steps, e.what());
     }
   }
-  if (last_eval_step != summary.env_steps) run_evaluation();
-  if (env_steps_at_log != summary.env_steps) write_train_row();
+  eval_log_->write({static_cast<double>(c.env_steps), result.return_mean, result.return_std, result.return_min,
+                    result.return_max, wall_seconds(), static_cast<double>(c.updates)});
+  c.eval_rows = eval_log_->rows();
+  c.final_eval_return = result.return_mean;
+  c.best_eval_return = std::max(c.best_eval_return, result.return_mean);
+  c.last_eval_step = c.env_steps;
+  fmt::print(stderr, "[{}] eval at env step {}: return {:.1f} ± {:.1f}\n", s.task, c.env_steps, result.return_mean,
+             result.return_std);
+}
 
-  summary.wall_s = wall.seconds();
+void OffPolicyTrainer::print_progress() {
+  const Counters& c = counters_;
+  if (since_progress_.seconds() < 10.0) return;
+  const double rate = c.env_steps / wall_seconds();
+  fmt::print(stderr, "[{}] env step {}/{} ({:.0f}%) | {:.0f} env steps/s | ETA {} | last eval {:.1f}\n",
+             settings_.task, c.env_steps, settings_.env_steps, 100.0 * c.env_steps / settings_.env_steps, rate,
+             format_duration((settings_.env_steps - c.env_steps) / rate), c.final_eval_return);
+  since_progress_.restart();
+}
+
+void OffPolicyTrainer::save_checkpoint() {
+  const Stopwatch timer;
+  Counters& c = counters_;
+  c.wall_before = wall_seconds();
+  wall_.restart();
+  const auto write_files = [&](const std::filesystem::path& dir) {
+    agent_.save((dir / "agent.pt").string());
+    store_->save(dir / "replay.bin");
+    write_file_atomically(dir / "config.toml", options_.config_text);
+    BinaryFileWriter out(dir / "trainer.bin");
+    out.write_string(kStateTag);
+    out.write_value(kStateVersion);
+    out.write_value(c);
+    out.write_string(seed_actions_.serialize());
+    out.write_string(engine_text(sampler_));
+    metrics_.save(out);
+    out.write_string(episode_start_random_);
+    out.write_string(env_->random().serialize());
+    out.write_value<std::uint64_t>(episode_actions_.size());
+    for (const std::vector<double>& action : episode_actions_) write_vector(out, action);
+    write_vector(out, env_state_);
+    const Observation& observation = stacker_->observation();
+    write_vector(out, observation.pixels);
+    write_vector(out, observation.states);
+    out.commit();
+  };
+  nlohmann::json info;
+  info["env_step"] = c.env_steps;
+  info["agent_step"] = c.agent_steps;
+  info["finished"] = c.env_steps >= settings_.env_steps;
+  const std::uint64_t bytes = write_checkpoint(run_dir_, write_files, info);
+  checkpointed_env_steps_ = c.env_steps;
+  fmt::print(stderr, "[{}] checkpoint at env step {}: {:.1f} MB in {:.2f} s\n", settings_.task, c.env_steps,
+             bytes / 1e6, timer.seconds());
+}
+
+void OffPolicyTrainer::restore() {
+  const TrainerSettings& s = settings_;
+  const std::optional<std::filesystem::path> found = find_checkpoint(run_dir_);
+  if (!found) usage_error("cannot resume {}: it has no checkpoint", run_dir_.string());
+  const std::filesystem::path& dir = *found;
+
+  // Settings first: a checkpoint of other settings would load into the wrong shapes, or worse, fit.
+  if (!options_.config_text.empty()) {
+    std::ifstream in(dir / "config.toml");
+    std::stringstream text;
+    text << in.rdbuf();
+    const Config saved = Config::parse(text.str(), (dir / "config.toml").string());
+    const Config current = Config::parse(options_.config_text, "config.toml");
+    if (!(saved == current)) {
+      usage_error("cannot resume {}: its config.toml is not the one the checkpoint was written with ({})",
+                  run_dir_.string(), first_difference(saved, current));
+    }
+  }
+
+  // Read everything before changing anything in the run directory.
+  Counters c;
+  std::string seed_actions_text, sampler_text, episode_start, env_random;
+  std::vector<std::vector<double>> actions;
+  std::vector<double> env_state;
+  std::vector<std::uint8_t> pixels;
+  std::vector<float> states;
+  {
+    BinaryFileReader in(dir / "trainer.bin");
+    const std::string file = (dir / "trainer.bin").string();
+    if (in.read_string(64) != kStateTag) usage_error("{} is not a skipframe trainer state", file);
+    const auto version = in.read_value<std::uint32_t>();
+    if (version != kStateVersion) usage_error("{} is trainer state format {}; this build reads {}", file, version, kStateVersion);
+    c = in.read_value<Counters>();
+    seed_actions_text = in.read_string();
+    sampler_text = in.read_string();
+    metrics_.load(in);
+    episode_start = in.read_string();
+    env_random = in.read_string();
+    const auto count = in.read_value<std::uint64_t>();
+    if (count > static_cast<std::uint64_t>(env_->spec().episode_steps)) usage_error("{} is corrupt: episode actions", file);
+    for (std::uint64_t i = 0; i < count; ++i) actions.push_back(read_vector<double>(in, env_->spec().action_dim));
+    env_state = read_vector<double>(in, 1 << 20);
+    pixels = read_vector<std::uint8_t>(in, 1ull << 32);
+    states = read_vector<float>(in, 1 << 24);
+    seed_actions_.deserialize(seed_actions_text);
+    engine_from_text(sampler_, sampler_text, file);
+  }
+  agent_.load((dir / "agent.pt").string());
+  store_->load(dir / "replay.bin");
+
+  // The open episode: reset from the generator state before its reset, replay its actions on the
+  // physics (no rendering), and check that this reaches the saved state exactly.
+  env_->random().deserialize(episode_start);
+  TimeStep last = repeat_->reset();
+  for (const std::vector<double>& action : actions) {
+    for (int k = 0; k < s.action_repeat && !last.last(); ++k) last = env_->step(action, false);
+  }
+  if (last.state != env_state || env_->random().serialize() != env_random) {
+    usage_error("cannot resume {}: replaying the open episode's {} actions did not reach the checkpoint's env state "
+                "(was the checkpoint written by another build or machine?)",
+                run_dir_.string(), actions.size());
+  }
+  episode_start_random_ = episode_start;
+  episode_actions_ = std::move(actions);
+  env_state_ = std::move(env_state);
+  // The stacker from its F frames, oldest first: reset() to the oldest, then push the others.
+  const int frames = s.frame_stack;
+  const std::size_t per_frame = env_->spec().observation_kind == ObservationKind::Pixels
+                                    ? env_->spec().frame_bytes()
+                                    : static_cast<std::size_t>(env_->spec().state_dim);
+  const std::size_t stored = env_->spec().observation_kind == ObservationKind::Pixels ? pixels.size() : states.size();
+  if (stored != per_frame * frames) usage_error("{} is corrupt: the observation stack", (dir / "trainer.bin").string());
+  for (int f = 0; f < frames; ++f) {
+    TimeStep frame;
+    if (env_->spec().observation_kind == ObservationKind::Pixels) {
+      frame.pixels.assign(pixels.begin() + f * per_frame, pixels.begin() + (f + 1) * per_frame);
+    } else {
+      frame.state.assign(states.begin() + f * per_frame, states.begin() + (f + 1) * per_frame);
+    }
+    if (f == 0) stacker_->reset(frame);
+    else stacker_->push(frame);
+  }
+
+  // Now the directory: drop what a killed process left behind, then cut the logs back to the rows
+  // the checkpoint had written.
+  remove_checkpoint_temporaries(run_dir_);
+  std::error_code ignored;
+  if (std::filesystem::is_directory(run_dir_ / "videos")) {
+    for (const auto& entry : std::filesystem::directory_iterator(run_dir_ / "videos", ignored)) {
+      if (entry.path().filename().string().find(".tmp-") != std::string::npos ||
+          entry.path().filename().string().find(".log-") != std::string::npos) {
+        std::filesystem::remove(entry.path(), ignored);
+      }
+    }
+  }
+  eval_log_ = std::make_unique<CsvLog>(run_dir_ / "eval.csv", kEvalColumns, true, c.eval_rows);
+  train_log_ = std::make_unique<CsvLog>(run_dir_ / "train.csv", train_columns(), true, c.train_rows);
+  counters_ = c;
+  checkpointed_env_steps_ = c.env_steps;
+  wall_.restart();
+  since_log_.restart();
+  fmt::print(stderr, "[{}] resumed from the checkpoint at env step {}\n", s.task, c.env_steps);
+}
+
+void OffPolicyTrainer::write_summary() {
+  const TrainingSummary result = summary();
   nlohmann::ordered_json json;
-  json["final_eval_return"] = summary.final_eval_return;
-  json["best_eval_return"] = summary.best_eval_return;
-  json["env_steps"] = summary.env_steps;
-  json["agent_steps"] = summary.agent_steps;
-  json["updates"] = summary.updates;
-  json["wall_s"] = summary.wall_s;
-  json["task"] = s.task;
-  json["method"] = s.method;
-  json["obs"] = s.obs;
-  json["seed"] = s.seed;
+  json["final_eval_return"] = result.final_eval_return;
+  json["best_eval_return"] = result.best_eval_return;
+  json["env_steps"] = result.env_steps;
+  json["agent_steps"] = result.agent_steps;
+  json["updates"] = result.updates;
+  json["wall_s"] = result.wall_s;
+  json["task"] = settings_.task;
+  json["method"] = settings_.method;
+  json["obs"] = settings_.obs;
+  json["seed"] = settings_.seed;
   json["version"] = version();
   json["commit"] = git_commit();
   write_file_atomically(run_dir_ / "summary.json", json.dump(2) + "\n");
-  return summary;
+}
+
+TrainingSummary OffPolicyTrainer::run() {
+  const TrainerSettings& s = settings_;
+  if (options_.resume) restore();
+  else start_fresh();
+  Counters& c = counters_;
+  while (c.env_steps < s.env_steps) {
+    agent_step();
+    if (c.env_steps >= c.next_log) {
+      write_train_row();
+      while (c.next_log <= c.env_steps) c.next_log += s.log_every;
+    }
+    if (c.env_steps >= c.next_eval) {
+      run_evaluation();
+      while (c.next_eval <= c.env_steps) c.next_eval += s.eval_every;
+    }
+    if (c.env_steps >= c.next_checkpoint) {
+      while (c.next_checkpoint <= c.env_steps) c.next_checkpoint += s.checkpoint_every;
+      if (c.env_steps < s.env_steps) save_checkpoint();  // the final one follows below
+    }
+    print_progress();
+  }
+  if (c.last_eval_step != c.env_steps) run_evaluation();
+  if (c.env_steps_at_log != c.env_steps) write_train_row();
+  // Always one at the end, so a finished run's agent and buffers can be loaded again.
+  if (checkpointed_env_steps_ != c.env_steps) save_checkpoint();
+  write_summary();
+  return summary();
 }
 
 }  // namespace skipframe

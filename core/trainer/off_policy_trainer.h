@@ -9,14 +9,40 @@
 // relabeler needs an inverse dynamics model, it is pre-trained on the seed data first, as the
 // reference code does. Evaluation: at env step 0, every eval_every env steps, and at the end.
 // Everything is counted and logged in env steps.
+//
+// The loop's whole state lives in the class, so that it can be checkpointed (core/trainer/
+// checkpoint.h): every run.checkpoint_every env steps, after that step's train.csv row and
+// evaluation, and always once at the end (so a finished run's agent and buffers can be loaded
+// again). A checkpoint may fall inside an episode: it keeps the env's generator state from before
+// the episode's reset and the episode's actions, and a resume replays them on the physics (cheap,
+// no rendering) and checks that it reached the saved state bit for bit. docs/architecture.md,
+// "Checkpoints and resume", has the format.
+#include <cstdint>
 #include <filesystem>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
 
 #include "agents/agent.h"
 #include "agents/relabeler.h"
+#include "buffers/replay_options.h"
+#include "buffers/transition_batch.h"
+#include "core/random_state.h"
+#include "core/stopwatch.h"
+#include "core/trainer/metrics_average.h"
 #include "core/trainer/trainer_settings.h"
 #include "envs/dmc_env.h"
 
 namespace skipframe {
+
+class ActionRepeat;
+class CsvLog;
+class ObservationStacker;
+class ReplayStore;
+class VideoWriter;
+struct TimeStep;
+struct VideoEncoder;
 
 struct TrainingSummary {
   double final_eval_return = 0.0;
@@ -24,7 +50,7 @@ struct TrainingSummary {
   std::int64_t env_steps = 0;
   std::int64_t agent_steps = 0;
   std::int64_t updates = 0;  // full updates + extra critic updates
-  double wall_s = 0.0;
+  double wall_s = 0.0;       // summed over the processes that trained it (a resume adds on)
 };
 
 // Fills every "auto" field (action repeat, frame stack, D2 capacity, M, IDM pre-training) from the
@@ -36,18 +62,83 @@ void check_trainer_settings(const TrainerSettings& settings, const EnvSpec& spec
 
 EnvOptions env_options_for(const TrainerSettings& settings);
 
+// The replay store a run with these settings trains from (also what loads its checkpoint's
+// replay.bin).
+ReplayOptions trainer_replay_options(const TrainerSettings& settings, const EnvSpec& spec, bool uses_skipped_frames);
+
+struct TrainerOptions {
+  bool resume = false;      // continue from RUN/checkpoint (which must exist) instead of starting
+  std::string config_text;  // the run's config.toml, kept in each checkpoint and compared on resume
+};
+
 class OffPolicyTrainer {
  public:
-  // `settings` must be resolved; `run_dir` must exist. Writes eval.csv, train.csv, summary.json.
+  // `settings` must be resolved; `run_dir` must exist. Writes eval.csv, train.csv, the
+  // checkpoints, videos/ (run.video) and summary.json. A resume refuses a checkpoint that is
+  // incomplete, corrupt or from other settings before it changes anything in `run_dir`.
   OffPolicyTrainer(const TrainerSettings& settings, Agent& agent, Relabeler& relabeler,
-                   const std::filesystem::path& run_dir);
+                   const std::filesystem::path& run_dir, TrainerOptions options = {});
+  ~OffPolicyTrainer();
+  OffPolicyTrainer(const OffPolicyTrainer&) = delete;
+  OffPolicyTrainer& operator=(const OffPolicyTrainer&) = delete;
+
   TrainingSummary run();
 
+  // Writes RUN/checkpoint now (the loop calls it on schedule; public for tests and tools).
+  void save_checkpoint();
+
  private:
+  // Everything the loop counts; checkpointed as it is.
+  struct Counters {
+    std::int64_t env_steps = 0, agent_steps = 0, updates = 0, episodes = 0;
+    std::int64_t next_eval = 0, next_log = 0, next_checkpoint = 0, last_eval_step = -1, env_steps_at_log = 0;
+    std::int64_t episodes_since_log = 0;
+    double episode_return = 0.0, returns_since_log = 0.0;
+    double final_eval_return = 0.0, best_eval_return = 0.0;
+    double wall_before = 0.0;  // seconds trained by earlier processes
+    std::uint64_t eval_rows = 0, train_rows = 0;
+  };
+
+  void start_fresh();
+  void restore();
+  void agent_step();
+  void update();
+  void pretrain_inverse_dynamics();
+  void start_episode();  // resets the env from its generator and starts the episode everywhere
+  void write_train_row();
+  void run_evaluation();
+  void print_progress();
+  void write_summary();
+  double wall_seconds() const { return counters_.wall_before + wall_.seconds(); }
+  TrainingSummary summary() const;
+
   TrainerSettings settings_;
   Agent& agent_;
   Relabeler& relabeler_;
   std::filesystem::path run_dir_;
+  TrainerOptions options_;
+
+  std::unique_ptr<DmcEnv> env_, eval_env_;
+  std::unique_ptr<ActionRepeat> repeat_;
+  bool uses_skipped_ = false;
+  std::unique_ptr<ReplayStore> store_;
+  std::unique_ptr<CsvLog> eval_log_, train_log_;
+  std::unique_ptr<ObservationStacker> stacker_;
+  std::unique_ptr<VideoEncoder> video_encoder_;  // run.video only
+
+  RandomState seed_actions_;
+  std::mt19937_64 sampler_;
+  MetricsAverage metrics_;
+  Counters counters_;
+  // The open episode, for a checkpoint inside it: the env generator before its reset and every
+  // action since.
+  std::string episode_start_random_;
+  std::vector<std::vector<double>> episode_actions_;
+  std::vector<double> env_state_;  // the last TimeStep's state vector (checked after a replay)
+  std::int64_t checkpointed_env_steps_ = -1;
+
+  TransitionBatch d1_batch_, d2_batch_, extra_batch_;
+  Stopwatch wall_, since_progress_, since_log_;
 };
 
 }  // namespace skipframe

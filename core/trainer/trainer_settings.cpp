@@ -47,6 +47,9 @@ SettingsTable<TrainerSettings> build_table() {
         return s.device == "cpu" || s.device.rfind("cuda", 0) == 0;
       },
       [](const S& s) { return s.device; }, "where the networks run");
+  table.add("run.checkpoint_every", &S::checkpoint_every, 0, 2000000000,
+            "env steps between checkpoints (train --resume); 0 = only the final one");
+  table.add("run.video", &S::video, "write DIR/videos/eval_<env_step>.mp4 of each evaluation's first episode");
   table.add("env.action_repeat", &S::action_repeat, 0, 1000, "K; 0 = the task's default");
   table.add("env.render_size", &S::render_size, 8, 1024, "rendered frame height and width");
   table.add("env.render_quality", &S::render_quality, {"default", "fast"}, "dm_control's visuals, or fast");
@@ -96,6 +99,7 @@ void write_trainer_settings(const TrainerSettings& settings, Config& config) {
     const std::string& key = description.key;
     const std::string& value = description.default_value;
     if (description.type == "int") config.set_int(key, std::stoll(value));
+    else if (description.type == "bool") config.set_bool(key, value == "true");
     else config.set_string(key, value);
   }
 }

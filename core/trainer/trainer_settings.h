@@ -24,6 +24,8 @@ struct TrainerSettings {
   int log_every = 1000;               // env steps between train.csv rows
   int threads = 1;                    // LibTorch intra-op threads
   std::string device = "cpu";         // cpu | cuda | cuda:N
+  int checkpoint_every = 10000;       // env steps between checkpoints (0 = none but the final one)
+  bool video = false;                 // DIR/videos/eval_<env_step>.mp4 of each evaluation's first episode
   // ---- env ----
   int action_repeat = 0;              // K; 0 = the task's default
   int render_size = 100;              // rendered frame height and width (crops give 84)

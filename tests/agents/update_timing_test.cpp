@@ -13,6 +13,7 @@
 #include "agents/conv_trunk.h"
 #include "agents/method.h"
 #include "agents/sac_agent.h"
+#include "agents/update_cost.h"
 #include "augment/augmentation.h"
 
 namespace skipframe {
@@ -48,30 +49,6 @@ AgentContext real_context(const std::string& augmentation) {
   return c;
 }
 
-// FLOPs (multiply-add = 2) of one pixel critic update at batch b: convolutions forward (online s'
-// for a', target s', online s) and backward (weight gradients everywhere, input gradients but for
-// the first layer), the encoder FC, the actor MLP on s', the Q MLPs (target forward, online
-// forward and backward).
-double critic_update_flops(int b, int a, int hidden) {
-  double trunk = 0.0, trunk_input_grad = 0.0;
-  int size = (84 - 3) / 2 + 1;
-  const double first = 2.0 * 9 * 32 * 9 * size * size;
-  trunk += first;
-  for (int l = 1; l < 4; ++l) {
-    size -= 2;
-    const double conv = 2.0 * 32 * 32 * 9 * size * size;
-    trunk += conv;
-    trunk_input_grad += conv;
-  }
-  const double fc = 2.0 * 32 * 35 * 35 * 50;
-  const double q = 2.0 * ((50 + a) * hidden + hidden * hidden + hidden);
-  const double actor = 2.0 * (50 * hidden + hidden * hidden + hidden * 2 * a);
-  const double per_sample = 3 * trunk + trunk + trunk_input_grad  // 3 forwards + backward
-                            + 3 * fc + 2 * fc                      // 3 heads + critic head backward
-                            + actor + 2 * q + 2 * q + 2 * 2 * q;   // actor, target Qs, online Qs fwd + bwd
-  return per_sample * b;
-}
-
 TEST(DISABLED_Timing, MatmulAndLargeConvForward) {
   torch::set_num_threads(timing_threads());
   torch::NoGradGuard no_grad;
@@ -101,7 +78,7 @@ TEST(DISABLED_Timing, PixelCriticUpdateAndAgentSteps) {
 
   Method sac = make_method("sac", context);
   const double critic = best_seconds(3, [&] { sac.agent->update_critic(d1); });
-  const double flops = critic_update_flops(b, context.action_dim, 1024);
+  const double flops = critic_update_flops(context, SacConfig{}, b);
   std::printf("threads %d: pixel critic update, batch %d: %.0f ms, %.1f GFLOP -> %.1f GFLOP/s\n", timing_threads(), b,
               critic * 1e3, flops / 1e9, flops / critic / 1e9);
 

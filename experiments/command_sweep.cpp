@@ -1,0 +1,166 @@
+// `skipframe sweep --preset P --out DIR [--only key=value ...] [--jobs N] [--threads N] [--dry-run]
+//  [--slurm [--slurm-opt=OPT ...] [--slurm-no-submit]]`: every (task, method, seed, variant) run of
+// a preset into DIR/<run>/, as child processes of this program (experiments/sweep_runner.h), or as
+// a Slurm job array (experiments/slurm_script.h). Finished runs are skipped and interrupted ones
+// continued, so running the same command again completes a sweep. Layout: experiments/sweep_plan.h.
+#include <sched.h>
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <thread>
+
+#include "core/errors.h"
+#include "experiments/commands.h"
+#include "experiments/run_plan.h"
+#include "experiments/slurm_script.h"
+#include "experiments/sweep_plan.h"
+#include "experiments/sweep_runner.h"
+
+namespace skipframe {
+namespace {
+
+struct SweepArgs {
+  std::string preset;
+  std::string out;
+  std::vector<std::string> only;
+  int jobs = 1;
+  int threads = 0;
+  bool dry_run = false;
+  bool slurm = false;
+  std::vector<std::string> slurm_options;
+  bool slurm_no_submit = false;
+  std::string costs;
+};
+
+int available_cores() {
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof(set), &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
+// "task=cheetah-run" means run.task: the grid's own keys need no table.
+std::vector<std::string> expand_filters(const std::vector<std::string>& filters) {
+  std::vector<std::string> expanded;
+  for (const std::string& filter : filters) {
+    const auto equals = filter.find('=');
+    const bool bare = equals != std::string::npos && filter.substr(0, equals).find('.') == std::string::npos;
+    expanded.push_back(bare ? "run." + filter : filter);
+  }
+  return expanded;
+}
+
+std::string hours_text(double seconds) {
+  return seconds < 3600 ? fmt::format("{:.0f} min", seconds / 60) : fmt::format("{:.1f} h", seconds / 3600);
+}
+
+void run_sweep_command(const SweepArgs& args) {
+  if (args.jobs < 1) usage_error("--jobs {} must be at least 1", args.jobs);
+  if (!args.slurm && (!args.slurm_options.empty() || args.slurm_no_submit)) {
+    usage_error("--slurm-opt and --slurm-no-submit only apply with --slurm");
+  }
+  const Preset preset = load_preset(args.preset);
+  std::vector<PresetRun> runs = filter_runs(preset.runs, expand_filters(args.only));
+  if (runs.empty()) {
+    usage_error("--only {} matches none of preset {}'s {} runs", fmt::join(args.only, " --only "), preset.name,
+                preset.runs.size());
+  }
+  // Threads per run: --threads, else the preset's run.threads, else the cores split between the
+  // runs that run side by side (a Slurm task: 1, unless asked).
+  const int split = args.slurm ? 1 : std::max(1, available_cores() / args.jobs);
+  for (PresetRun& run : runs) {
+    if (args.threads > 0) run.config.set_int("run.threads", args.threads);
+    else if (!run.config.contains("run.threads")) run.config.set_int("run.threads", split);
+  }
+  const CostTable costs = load_cost_table(args.costs.empty() ? default_cost_table_path() : std::filesystem::path(args.costs));
+  const std::vector<PlannedRun> planned = plan_runs(runs, &costs);
+  const std::filesystem::path program = current_program();
+  const std::vector<SweepRun> sweep = plan_sweep(planned, args.out, program);
+
+  int finished = 0;
+  double remaining_s = 0.0;
+  for (const SweepRun& run : sweep) {
+    if (run.state == RunState::Finished) ++finished;
+    else remaining_s += run.plan.cost->total_s();
+  }
+  fmt::print("sweep of preset {}: {} of its {} runs into {} ({} finished earlier), {}; estimated {:.1f} CPU h to go\n",
+             preset.name, sweep.size(), preset.runs.size(), args.out, finished,
+             args.slurm ? "as a Slurm job array" : fmt::format("{} at a time", args.jobs), remaining_s / 3600);
+
+  if (args.dry_run) {
+    for (const SweepRun& run : sweep) {
+      fmt::print("{}  {}  {} thread(s), est. {}\n  {}\n", run.plan.run.name, to_string(run.state),
+                 run.plan.prepared.settings.threads, hours_text(run.plan.cost->total_s()),
+                 run.state == RunState::Finished ? "(skipped)" : shell_line(run.argv));
+    }
+    return;
+  }
+
+  std::filesystem::create_directories(args.out);
+  record_sweep(args.out, preset);
+  write_run_configs(sweep);
+
+  if (args.slurm) {
+    std::vector<SweepRun> pending;
+    for (const SweepRun& run : sweep) {
+      if (run.state != RunState::Finished) pending.push_back(run);
+    }
+    if (pending.empty()) {
+      fmt::print("every run has finished; nothing to submit\n");
+      return;
+    }
+    const SlurmJob job = slurm_job_for(pending, preset, args.slurm_options);
+    const std::filesystem::path script = write_slurm_job(job, pending, args.out, program);
+    fmt::print("wrote {} ({} array tasks, {} CPU(s), --mem={}, --time={} each)\n", script.string(), pending.size(),
+               job.cpus_per_task, job.mem, job.time);
+    if (args.slurm_no_submit) {
+      fmt::print("not submitted; submit with: sbatch {}\n", shell_quote(script.string()));
+      return;
+    }
+    const std::string id = submit_slurm_job(script);
+    fmt::print("submitted job {}; logs in {}; results: skipframe report {}\n", id,
+               (std::filesystem::absolute(args.out) / "slurm" / "logs").string(), args.out);
+    return;
+  }
+
+  const SweepOutcome outcome = run_sweep(sweep, args.jobs);
+  fmt::print("sweep {}: {} finished now, {} finished earlier, {} failed{}\n", preset.name, outcome.finished,
+             outcome.skipped, outcome.failed, outcome.interrupted ? ", interrupted" : "");
+  std::fflush(stdout);
+  // Not a UsageError: the command was right, some runs were not (their logs say why).
+  if (outcome.interrupted) std::exit(128 + outcome.signal);
+  if (outcome.failed > 0) {
+    std::fprintf(stderr, "skipframe: error: %d run(s) failed; their logs are named above\n", outcome.failed);
+    std::exit(1);
+  }
+}
+
+}  // namespace
+
+void add_sweep_command(CLI::App& app) {
+  CLI::App* command = app.add_subcommand(
+      "sweep",
+      "Run every run of a preset into DIR/<run>/ (or submit them to Slurm); again: skips finished, resumes interrupted");
+  auto args = std::make_shared<SweepArgs>();
+  command->add_option("--preset", args->preset, "Preset name (see `skipframe presets`) or file")->required();
+  command->add_option("--out", args->out, "Sweep directory")->required();
+  command->add_option("--only", args->only,
+                      "Keep the runs whose setting has this value: key=value, repeatable (task=cartpole-swingup, "
+                      "method=sac, seed=1, variant=K=2, or any dotted key such as env.action_repeat=4)")
+      ->allow_extra_args(false);
+  command->add_option("--jobs", args->jobs, "Runs at a time (each gets max(1, cores / jobs) threads)")
+      ->capture_default_str();
+  command->add_option("--threads", args->threads, "LibTorch threads per run (default: the preset's, else cores / jobs)")
+      ->check(CLI::Range(1, 256));
+  command->add_flag("--dry-run", args->dry_run, "Print the runs and their commands without running anything");
+  command->add_flag("--slurm", args->slurm, "Write a Slurm job array (DIR/slurm/) and submit it with sbatch");
+  command->add_option("--slurm-opt", args->slurm_options,
+                      "An sbatch option for every task, repeatable: --slurm-opt=--partition=cpu --slurm-opt=--account=me")
+      ->allow_extra_args(false);
+  command->add_flag("--slurm-no-submit", args->slurm_no_submit, "With --slurm: write the job only");
+  command->add_option("--costs", args->costs, "Cost table for the estimates (default experiments/costs.toml)");
+  command->callback([args] { run_sweep_command(*args); });
+}
+
+}  // namespace skipframe

@@ -1,0 +1,130 @@
+#include "experiments/cost_model.h"
+
+#include <cmath>
+#include <cstdlib>
+
+#include "buffers/replay_options.h"
+#include "core/errors.h"
+
+namespace skipframe {
+namespace {
+
+double positive(const Config& config, const std::string& key, const std::filesystem::path& file) {
+  if (!config.contains(key)) usage_error("{}: '{}' is missing", file.string(), key);
+  const double value = config.get_double(key);
+  if (!(value > 0.0)) usage_error("{}: '{}' = {} must be a positive number", file.string(), key, value);
+  return value;
+}
+
+ObsCost read_obs(const Config& config, const std::string& obs, const std::filesystem::path& file) {
+  ObsCost cost;
+  const std::string prefix = "update." + obs + ".";
+  for (const std::string& key : config.keys()) {
+    if (key.rfind(prefix + "step_ms.", 0) == 0) {
+      cost.step_ms[key.substr(prefix.size() + 8)] = positive(config, key, file);
+    }
+  }
+  cost.extra_ms = positive(config, prefix + "extra_ms", file);
+  cost.act_ms = positive(config, prefix + "act_ms", file);
+  cost.idm_fit_ms = positive(config, prefix + "idm_fit_ms", file);
+  return cost;
+}
+
+double ratio_squared(double value, double reference) { return (value / reference) * (value / reference); }
+
+}  // namespace
+
+std::filesystem::path default_cost_table_path() {
+  const char* override_file = std::getenv("SKIPFRAME_COST_TABLE");
+  return override_file != nullptr ? std::filesystem::path(override_file)
+                                   : std::filesystem::path(SKIPFRAME_SOURCE_DIR) / "experiments" / "costs.toml";
+}
+
+CostTable load_cost_table(const std::filesystem::path& file) {
+  if (!std::filesystem::exists(file)) usage_error("cost table {} does not exist", file.string());
+  const Config config = Config::load_file(file);
+  CostTable table;
+  table.file = file;
+  table.machine = config.get_string("measurement.machine", "");
+  table.date = config.get_string("measurement.date", "");
+  table.threads = static_cast<int>(config.get_int("measurement.threads", 1));
+  std::vector<std::string> tasks;
+  for (const std::string& key : config.keys()) {
+    if (key.rfind("task.", 0) != 0) continue;
+    const std::string name = key.substr(5, key.find('.', 5) - 5);
+    if (tasks.empty() || tasks.back() != name) tasks.push_back(name);
+  }
+  for (const std::string& name : tasks) {
+    const std::string prefix = "task." + name + ".";
+    TaskCost cost;
+    cost.control_steps_per_s = positive(config, prefix + "control_steps_per_s", file);
+    cost.render_frames_per_s_default = positive(config, prefix + "render_frames_per_s.default", file);
+    cost.render_frames_per_s_fast = positive(config, prefix + "render_frames_per_s.fast", file);
+    cost.frame_bytes = positive(config, prefix + "frame_bytes", file);
+    table.tasks[name] = cost;
+  }
+  table.pixels = read_obs(config, "pixels", file);
+  table.states = read_obs(config, "states", file);
+  return table;
+}
+
+RunCost estimate_run_cost(const TrainerSettings& s, const Config& config, const EnvSpec& spec,
+                          bool uses_skipped_frames, bool needs_inverse_dynamics, const CostTable& table) {
+  const auto task = table.tasks.find(s.task);
+  if (task == table.tasks.end()) {
+    usage_error("{} has no measured cost for task {} (add a [task.{}] table)", table.file.string(), s.task, s.task);
+  }
+  const bool pixels = s.obs == "pixels";
+  const ObsCost& obs = pixels ? table.pixels : table.states;
+  const auto step = obs.step_ms.find(s.method);
+  if (step == obs.step_ms.end()) {
+    usage_error("{} has no measured cost for method {} from {} (add update.{}.step_ms.{})", table.file.string(),
+                s.method, s.obs, s.obs, s.method);
+  }
+  const double batch = s.batch_size / 128.0;
+  const double work = pixels ? batch * ratio_squared(config.get_double("agent.image_size", 84), 84) *
+                                   ratio_squared(config.get_double("agent.conv_filters", 32), 32)
+                             : batch * ratio_squared(config.get_double("agent.hidden_dim", 1024), 1024);
+
+  const int k = s.action_repeat;
+  const int episode = spec.episode_steps;
+  const double render_fps =
+      s.render_quality == "fast" ? task->second.render_frames_per_s_fast : task->second.render_frames_per_s_default;
+  const double render_s = pixels ? ratio_squared(s.render_size, 100) / render_fps : 0.0;
+  const double physics_s = 1.0 / task->second.control_steps_per_s;
+  const double renders_per_step = pixels ? (uses_skipped_frames ? k : 1) : 0;
+  const double env_per_agent_step = k * physics_s + renders_per_step * render_s;
+
+  // Agent steps: an episode of E env steps takes ceil(E/K) of them (the last may be short).
+  const double steps_per_episode = std::ceil(static_cast<double>(episode) / k);
+  const double agent_steps = std::ceil(s.env_steps * steps_per_episode / episode);
+  const double seed_steps = std::min<double>(s.seed_agent_steps, agent_steps);
+  const double train_steps = agent_steps - seed_steps;
+
+  RunCost cost;
+  cost.seed_s = seed_steps * env_per_agent_step;
+  if (needs_inverse_dynamics && train_steps > 0) cost.idm_pretrain_s = s.idm_pretrain_steps * obs.idm_fit_ms * work / 1e3;
+  cost.train_env_s = train_steps * env_per_agent_step;
+  cost.update_s = train_steps * (step->second + (s.extra_updates - 1) * obs.extra_ms) * work / 1e3;
+  const double evaluations =
+      1 + s.env_steps / s.eval_every + (s.env_steps % s.eval_every != 0 ? 1 : 0);
+  cost.eval_s = evaluations * s.eval_episodes *
+                (episode * physics_s + steps_per_episode * (render_s + obs.act_ms * work / batch / 1e3));  // acting is a batch of 1
+
+  // Memory: the replay store full (or as full as the budget gets it), plus the process.
+  ReplayOptions replay = replay_options_for(spec, k);
+  replay.frame_stack = s.frame_stack;
+  replay.d1_capacity = std::min<std::int64_t>(s.d1_capacity, static_cast<std::int64_t>(agent_steps));
+  replay.d2_capacity = std::min<std::int64_t>(s.d2_capacity, static_cast<std::int64_t>(agent_steps) * (k - 1));
+  replay.store_skipped_frames = uses_skipped_frames;
+  const double frames = static_cast<double>(estimated_live_frames(replay, episode));
+  const double frame_bytes = pixels ? (s.compression == "none"  ? 3.0 * s.render_size * s.render_size
+                                       : s.compression == "lz4" ? 2.0 * task->second.frame_bytes
+                                                                : task->second.frame_bytes) *
+                                          ratio_squared(s.render_size, 100)
+                                    : 4.0 * spec.state_dim;
+  cost.memory_bytes = frames * frame_bytes + 1.5 * (1 << 30);
+  return cost;
+}
+
+}  // namespace skipframe

@@ -1,0 +1,93 @@
+#include "experiments/sweep_plan.h"
+
+#include <unistd.h>
+
+#include "core/atomic_file.h"
+#include "core/errors.h"
+
+namespace skipframe {
+
+namespace fs = std::filesystem;
+
+const char* to_string(RunState state) {
+  switch (state) {
+    case RunState::New: return "new";
+    case RunState::Interrupted: return "interrupted";
+    case RunState::Finished: return "finished";
+  }
+  return "?";
+}
+
+RunState run_state(const fs::path& run_dir) {
+  if (fs::exists(run_dir / "summary.json")) return RunState::Finished;
+  if (fs::exists(run_dir / "config.toml")) return RunState::Interrupted;
+  return RunState::New;
+}
+
+std::vector<SweepRun> plan_sweep(const std::vector<PlannedRun>& runs, const fs::path& out, const fs::path& binary) {
+  const fs::path root = fs::absolute(out).lexically_normal();
+  std::vector<SweepRun> sweep;
+  for (const PlannedRun& run : runs) {
+    SweepRun entry;
+    entry.plan = run;
+    entry.dir = root / run.run.name;
+    entry.config_file = root / "configs" / (run.run.name + ".toml");
+    entry.fresh_log = root / "logs" / (run.run.name + ".log");
+    entry.state = run_state(entry.dir);
+    if (entry.state == RunState::Interrupted) {
+      entry.argv = {binary.string(), "train", "--resume", entry.dir.string()};
+    } else {
+      entry.argv = {binary.string(), "train", "--config", entry.config_file.string(), "--out", entry.dir.string()};
+    }
+    sweep.push_back(std::move(entry));
+  }
+  return sweep;
+}
+
+void record_sweep(const fs::path& out, const Preset& preset) {
+  const fs::path file = out / "sweep.toml";
+  if (fs::exists(file)) {
+    const Config recorded = Config::load_file(file);
+    const std::string name = recorded.get_string("sweep.preset", "");
+    if (name != preset.name) {
+      usage_error("{} holds a sweep of preset '{}', not '{}'; choose another --out", out.string(), name, preset.name);
+    }
+    return;
+  }
+  Config record = preset.source;
+  record.erase("extends");  // the chain is resolved into this file
+  record.set_string("sweep.preset", preset.name);
+  write_file_atomically(file, "# The preset this sweep runs, its `extends` chain resolved (written by skipframe sweep).\n" +
+                                  record.to_toml());
+}
+
+void write_run_configs(const std::vector<SweepRun>& runs) {
+  for (const SweepRun& run : runs) {
+    if (run.state == RunState::Finished) continue;
+    fs::create_directories(run.config_file.parent_path());
+    write_file_atomically(run.config_file, run.plan.prepared.config.to_toml());
+  }
+}
+
+fs::path current_program() {
+  std::error_code error;
+  const fs::path self = fs::read_symlink("/proc/self/exe", error);
+  return error ? fs::path("skipframe") : self;
+}
+
+std::string shell_quote(const std::string& word) {
+  const bool plain = !word.empty() && word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                             "0123456789_-./=:,+@%") == std::string::npos;
+  if (plain) return word;
+  std::string quoted = "'";
+  for (char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+std::string shell_line(const std::vector<std::string>& argv) {
+  std::string line;
+  for (const std::string& word : argv) line += (line.empty() ? "" : " ") + shell_quote(word);
+  return line;
+}
+
+}  // namespace skipframe

@@ -1,0 +1,53 @@
+#pragma once
+// Where a sweep's runs live and what starting each one means. A sweep over DIR keeps
+//   DIR/sweep.toml           the preset it runs (checked when the sweep runs again)
+//   DIR/configs/<run>.toml   each run's resolved settings, what `train --config` starts from
+//   DIR/<run>/               each run's directory (config.toml, eval.csv, train.csv, summary.json,
+//                            log.txt: the child's stdout and stderr)
+//   DIR/logs/<run>.log       a fresh run's output while it runs: `train --out` wants an empty
+//                            directory, so the log moves into DIR/<run>/log.txt when it ends
+// A run is finished when DIR/<run>/summary.json exists (skipped), interrupted when
+// DIR/<run>/config.toml exists without it (continued with `train --resume DIR/<run>`), new
+// otherwise (`train --config DIR/configs/<run>.toml --out DIR/<run>`).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "experiments/run_plan.h"
+
+namespace skipframe {
+
+enum class RunState { New, Interrupted, Finished };
+const char* to_string(RunState state);
+
+struct SweepRun {
+  PlannedRun plan;
+  std::filesystem::path dir;          // DIR/<run>
+  std::filesystem::path config_file;  // DIR/configs/<run>.toml
+  std::filesystem::path fresh_log;    // DIR/logs/<run>.log
+  RunState state = RunState::New;
+  std::vector<std::string> argv;      // the child's command line, argv[0] the program
+};
+
+// The state of a run directory, by the rule above.
+RunState run_state(const std::filesystem::path& run_dir);
+
+// Lays out `runs` under `out` (absolute paths), with `binary` as the program the children run.
+std::vector<SweepRun> plan_sweep(const std::vector<PlannedRun>& runs, const std::filesystem::path& out,
+                                 const std::filesystem::path& binary);
+
+// Writes DIR/sweep.toml, or checks that the one there records the same preset (UsageError
+// otherwise: two presets' runs in one folder would mix in report and plot).
+void record_sweep(const std::filesystem::path& out, const Preset& preset);
+
+// Writes each not yet finished run's DIR/configs/<run>.toml.
+void write_run_configs(const std::vector<SweepRun>& runs);
+
+// The path of the running program (/proc/self/exe), for the children.
+std::filesystem::path current_program();
+
+// argv as one shell line, each word quoted where it needs it.
+std::string shell_line(const std::vector<std::string>& argv);
+std::string shell_quote(const std::string& word);
+
+}  // namespace skipframe

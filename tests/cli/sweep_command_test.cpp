@@ -1,0 +1,221 @@
+// `skipframe presets`, `skipframe sweep` (dry run, --only, a real two-run sweep and its re-run, a
+// failing run, Ctrl-C), `sweep --slurm --slurm-no-submit` and `report --cost`, run as a user runs
+// them. The real sweeps use the smoke preset: tiny networks, frames and budgets.
+#include <gtest/gtest.h>
+#include <sched.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "tests/cli/program_runner.h"
+
+namespace skipframe {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::fresh_temp_dir;
+using testing::run_skipframe;
+
+int count(const std::string& text, const std::string& needle) {
+  int n = 0;
+  for (auto at = text.find(needle); at != std::string::npos; at = text.find(needle, at + needle.size())) ++n;
+  return n;
+}
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+const std::string kTwoSmokeRuns = "--preset smoke --only task=cartpole-swingup --only method=sac";
+
+TEST(PresetsCommand, ListsEveryPresetWithRunsAndHours) {
+  const auto result = run_skipframe("presets --json");
+  ASSERT_EQ(result.exit_status, 0) << result.err;
+  const nlohmann::json report = nlohmann::json::parse(result.out);
+  std::map<std::string, nlohmann::json> by_name;
+  for (const auto& preset : report.at("presets")) by_name[preset.at("name").get<std::string>()] = preset;
+  ASSERT_EQ(by_name.count("fig4"), 1u);
+  EXPECT_EQ(by_name["fig4"].at("runs").get<int>(), 90);
+  EXPECT_EQ(by_name["smoke"].at("runs").get<int>(), 28);
+  // A full pixel figure costs far more than the smoke test.
+  EXPECT_GT(by_name["fig4"].at("cpu_hours").get<double>(), 100 * by_name["smoke"].at("cpu_hours").get<double>());
+  EXPECT_FALSE(report.at("machine").get<std::string>().empty());
+
+  const auto table = run_skipframe("presets");
+  ASSERT_EQ(table.exit_status, 0) << table.err;
+  EXPECT_NE(table.out.find("fig7"), std::string::npos);
+  EXPECT_NE(table.out.find("CPU h"), std::string::npos);
+}
+
+TEST(SweepCommand, DryRunListsRunsAndCommandsAndWritesNothing) {
+  const fs::path dir = fs::path(fresh_temp_dir("sweep_dry")) / "out";
+  const auto result = run_skipframe("sweep " + kTwoSmokeRuns + " --jobs 2 --dry-run --out " + dir.string());
+  ASSERT_EQ(result.exit_status, 0) << result.err;
+  EXPECT_NE(result.out.find("sweep of preset smoke: 2 of its 28 runs"), std::string::npos) << result.out;
+  EXPECT_NE(result.out.find("cartpole-swingup__sac__pixels__s1  new"), std::string::npos) << result.out;
+  EXPECT_NE(result.out.find("cartpole-swingup__sac__states__s1  new"), std::string::npos) << result.out;
+  EXPECT_NE(result.out.find(" train --config " + (dir / "configs" / "cartpole-swingup__sac__pixels__s1.toml").string() +
+                            " --out " + (dir / "cartpole-swingup__sac__pixels__s1").string()),
+            std::string::npos)
+      << result.out;
+  EXPECT_EQ(count(result.out, " train --config "), 2);
+  EXPECT_FALSE(fs::exists(dir));
+}
+
+TEST(SweepCommand, OnlyFiltersByAnySettingAndRefusesWhatMatchesNothing) {
+  const std::string out = fresh_temp_dir("sweep_only") + "/out";
+  const auto pixels = run_skipframe("sweep --preset smoke --only variant=pixels --only seed=1 --dry-run --out " + out);
+  ASSERT_EQ(pixels.exit_status, 0) << pixels.err;
+  EXPECT_EQ(count(pixels.out, " train --config "), 14);  // 7 methods x 2 tasks
+  EXPECT_EQ(count(pixels.out, "__states__"), 0);
+  const auto dotted = run_skipframe("sweep --preset fig7 --only env.action_repeat=8 --only run.method=sac_idm --dry-run --out " + out);
+  ASSERT_EQ(dotted.exit_status, 0) << dotted.err;
+  EXPECT_EQ(count(dotted.out, " train --config "), 3 * 5);
+
+  const auto none = run_skipframe("sweep --preset smoke --only task=walker-walk --dry-run --out " + out);
+  EXPECT_EQ(none.exit_status, 2);
+  EXPECT_NE(none.err.find("matches none of preset smoke's 28 runs"), std::string::npos) << none.err;
+  const auto bad = run_skipframe("sweep --preset smoke --only =1 --dry-run --out " + out);
+  EXPECT_EQ(bad.exit_status, 2);
+  const auto unknown = run_skipframe("sweep --preset fig10 --dry-run --out " + out);
+  EXPECT_EQ(unknown.exit_status, 2);
+  EXPECT_NE(unknown.err.find("fig4"), std::string::npos) << "names the presets there are: " << unknown.err;
+}
+
+TEST(SweepCommand, RunsTwoRunsThenSkipsThemWhenRunAgain) {
+  const fs::path dir = fs::path(fresh_temp_dir("sweep_real")) / "out";
+  const auto first = run_skipframe("sweep " + kTwoSmokeRuns + " --jobs 2 --out " + dir.string());
+  ASSERT_EQ(first.exit_status, 0) << first.out << first.err;
+  for (const std::string run : {"cartpole-swingup__sac__pixels__s1", "cartpole-swingup__sac__states__s1"}) {
+    EXPECT_TRUE(fs::exists(dir / run / "summary.json")) << run;
+    EXPECT_NE(slurp(dir / run / "log.txt").find("train --config"), std::string::npos) << "the child's output is logged";
+    cpu_set_t cores;
+    ASSERT_EQ(sched_getaffinity(0, sizeof(cores), &cores), 0);
+    const int threads = std::max(1, CPU_COUNT(&cores) / 2);
+    EXPECT_NE(slurp(dir / run / "config.toml").find("threads = " + std::to_string(threads) + "\n"), std::string::npos)
+        << "two jobs share the cores: max(1, cores / 2) threads each";
+  }
+  EXPECT_EQ(count(first.out, ": finished in "), 2) << first.out;
+  EXPECT_NE(first.out.find("[2/2] "), std::string::npos);
+  const std::string record = slurp(dir / "sweep.toml");
+  EXPECT_TRUE(record.find("preset = 'smoke'") != std::string::npos || record.find("preset = \"smoke\"") != std::string::npos)
+      << record;
+  EXPECT_FALSE(fs::exists(dir / "logs")) << "fresh runs' logs moved into their log.txt";
+
+  const auto second = run_skipframe("sweep " + kTwoSmokeRuns + " --jobs 2 --out " + dir.string());
+  ASSERT_EQ(second.exit_status, 0) << second.err;
+  EXPECT_EQ(count(second.out, "finished earlier, skipped"), 2) << second.out;
+
+  const auto report = run_skipframe("report " + dir.string() + " --at 200");
+  ASSERT_EQ(report.exit_status, 0) << report.err;
+  EXPECT_NE(report.out.find("cartpole-swingup  sac (pixels)"), std::string::npos) << report.out;
+  EXPECT_NE(report.out.find("cartpole-swingup  sac (states)"), std::string::npos) << report.out;
+
+  // The preset's figure: its runs only, into DIR/<preset>.png by default.
+  const auto plot = run_skipframe("plot " + dir.string() + " --preset smoke");
+  ASSERT_EQ(plot.exit_status, 0) << plot.err;
+  EXPECT_TRUE(fs::exists(dir / "smoke.png"));
+  EXPECT_NE(plot.out.find("2 runs in 2 curves"), std::string::npos) << plot.out;
+  const auto not_ours = run_skipframe("plot " + dir.string() + " --preset fig4");
+  EXPECT_EQ(not_ours.exit_status, 2);
+  EXPECT_NE(not_ours.err.find("belongs to preset fig4"), std::string::npos) << not_ours.err;
+
+  // Another preset's sweep never lands in the same folder.
+  const auto other = run_skipframe("sweep --preset demo --dry-run --out " + dir.string());
+  EXPECT_EQ(other.exit_status, 0) << "a dry run writes nothing, so it may look";
+  const auto mixed = run_skipframe("sweep --preset demo --only variant=states --only method=sac --out " + dir.string());
+  EXPECT_EQ(mixed.exit_status, 2);
+  EXPECT_NE(mixed.err.find("holds a sweep of preset 'smoke'"), std::string::npos) << mixed.err;
+}
+
+TEST(SweepCommand, AFailingRunDoesNotStopTheOthersAndFailsTheSweep) {
+  const fs::path dir = fs::path(fresh_temp_dir("sweep_failing")) / "out";
+  // An "interrupted" run whose config cannot be read: continuing it must fail, whatever --resume does.
+  fs::create_directories(dir / "cartpole-swingup__sac__pixels__s1");
+  std::ofstream(dir / "cartpole-swingup__sac__pixels__s1" / "config.toml") << "this is [not toml\n";
+  const auto result = run_skipframe("sweep " + kTwoSmokeRuns + " --jobs 1 --out " + dir.string());
+  EXPECT_EQ(result.exit_status, 1) << result.out << result.err;
+  EXPECT_NE(result.out.find("cartpole-swingup__sac__pixels__s1: FAILED"), std::string::npos) << result.out;
+  EXPECT_NE(result.out.find("cartpole-swingup__sac__states__s1: finished in"), std::string::npos) << result.out;
+  EXPECT_TRUE(fs::exists(dir / "cartpole-swingup__sac__states__s1" / "summary.json"));
+  EXPECT_NE(slurp(dir / "cartpole-swingup__sac__pixels__s1" / "log.txt").find("train --resume"), std::string::npos);
+  EXPECT_NE(result.err.find("1 run(s) failed"), std::string::npos) << result.err;
+}
+
+TEST(SweepCommand, SigtermStopsTheChildrenAndTheSweep) {
+  const fs::path dir = fs::path(fresh_temp_dir("sweep_sigterm"));
+  // A run long enough to be stopped: states, 200k env steps.
+  std::ofstream(dir / "long.toml") << "description = \"long\"\ntasks = [\"cartpole-swingup\"]\nmethods = [\"sac\"]\n"
+                                      "[run]\nobs = \"states\"\nenv_steps = 200000\n";
+  // In the background; SIGTERM once the child has started (its log exists), then the sweep's status.
+  const std::string log = (dir / "out" / "logs" / "cartpole-swingup__sac__s1.log").string();
+  const std::string output = (dir / "sweep_output.txt").string();
+  const auto result = run_skipframe(
+      "sweep --preset " + (dir / "long.toml").string() + " --out " + (dir / "out").string() + " >" + output +
+      " 2>&1 & p=$!; for i in $(seq 300); do [ -f " + log + " ] && break; sleep 0.2; done; sleep 1; kill -TERM $p; "
+      "wait $p; echo \"status $?\" >>" + output + "; cat " + output);
+  EXPECT_NE(result.out.find("status 143"), std::string::npos) << result.out << result.err;
+  EXPECT_NE(result.out.find("stopped (continues with the next sweep)"), std::string::npos) << result.out;
+  EXPECT_FALSE(fs::exists(dir / "out" / "cartpole-swingup__sac__s1" / "summary.json"));
+}
+
+TEST(SweepCommand, SlurmNoSubmitWritesAJobArrayWithOneTaskPerRun) {
+  const fs::path dir = fs::path(fresh_temp_dir("sweep_slurm_script")) / "out";
+  const auto result = run_skipframe("sweep " + kTwoSmokeRuns + " --slurm --slurm-no-submit --slurm-opt=--partition=cpu "
+                                    "--slurm-opt=--account=rl --out " + dir.string());
+  ASSERT_EQ(result.exit_status, 0) << result.err;
+  const std::string script = slurp(dir / "slurm" / "job.sbatch");
+  EXPECT_NE(script.find("#SBATCH --array=0-1\n"), std::string::npos) << script;
+  EXPECT_NE(script.find("#SBATCH --cpus-per-task=1\n"), std::string::npos) << script;
+  EXPECT_NE(script.find("#SBATCH --mem="), std::string::npos) << script;
+  EXPECT_NE(script.find("#SBATCH --time=0-"), std::string::npos) << script;
+  EXPECT_NE(script.find("#SBATCH --partition=cpu\n#SBATCH --account=rl\n"), std::string::npos) << script;
+  EXPECT_NE(script.find("#SBATCH --output=" + (dir / "slurm" / "logs" / "%A_%a.out").string()), std::string::npos);
+  EXPECT_NE(script.find("train --resume"), std::string::npos);
+  EXPECT_EQ(slurp(dir / "slurm" / "runs.txt"), "cartpole-swingup__sac__pixels__s1\ncartpole-swingup__sac__states__s1\n");
+  EXPECT_TRUE(fs::exists(dir / "configs" / "cartpole-swingup__sac__states__s1.toml"));
+  EXPECT_NE(result.out.find("not submitted"), std::string::npos);
+
+  const auto time = run_skipframe("sweep " + kTwoSmokeRuns + " --slurm --slurm-no-submit --slurm-opt=--time=2:00:00 --out " +
+                                  dir.string());
+  ASSERT_EQ(time.exit_status, 0) << time.err;
+  const std::string replaced = slurp(dir / "slurm" / "job.sbatch");
+  EXPECT_EQ(count(replaced, "--time"), 1) << "the option given replaces the estimate's: " << replaced;
+  const auto bad = run_skipframe("sweep " + kTwoSmokeRuns + " --slurm --slurm-no-submit --slurm-opt=partition --out " +
+                                 dir.string());
+  EXPECT_EQ(bad.exit_status, 2);
+}
+
+TEST(ReportCommand, CostTableFromTrainCsv) {
+  const fs::path dir = fs::path(fresh_temp_dir("report_cost"));
+  for (const auto& [method, step_s] : std::vector<std::pair<std::string, double>>{{"sac", 1.0}, {"sac_idm", 1.5}}) {
+    const fs::path run = dir / method;
+    fs::create_directories(run);
+    std::ofstream(run / "config.toml") << "[run]\ntask = \"cheetah-run\"\nmethod = \"" << method
+                                       << "\"\nobs = \"pixels\"\nseed = 1\nthreads = 1\n[env]\naction_repeat = 4\n"
+                                          "[train]\nseed_agent_steps = 200\n";
+    std::ofstream(run / "eval.csv") << "env_step,episode_return_mean\n0,0\n";
+    // Seed phase: 0.1 s per agent step; after it (the first row left out): step_s per agent step.
+    std::ofstream csv(run / "train.csv");
+    csv << "env_step,agent_step,wall_s\n400,100,10\n800,200,20\n1200,300,500\n";
+    for (int row = 4; row <= 6; ++row) csv << row * 400 << "," << row * 100 << "," << 500 + (row - 3) * 100 * step_s << "\n";
+  }
+  const auto result = run_skipframe("report " + dir.string() + " --cost --markdown");
+  ASSERT_EQ(result.exit_status, 0) << result.err;
+  // 1 s per iteration = 27.8 h per 1e5; env 0.1 s = 2.8 h; updates 25.0 h.
+  EXPECT_NE(result.out.find("| cheetah-run | pixels | sac     |       1 |        300 |       1000.0 |                 27.8 |            2.8 |      25.0 |  1.00x |"),
+            std::string::npos)
+      << result.out;
+  EXPECT_NE(result.out.find("| sac_idm |"), std::string::npos);
+  EXPECT_NE(result.out.find("1.50x"), std::string::npos) << result.out;
+}
+
+}  // namespace
+}  // namespace skipframe

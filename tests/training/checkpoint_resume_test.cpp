@@ -1,0 +1,390 @@
+// Checkpoints and `train --resume`: the real program, killed with SIGKILL at random points and
+// resumed each time, ends with the logs of the uninterrupted run (wall-clock columns aside); bad
+// or half-written checkpoints are refused or ignored without touching the run.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <fstream>
+#include <map>
+#include <random>
+#include <thread>
+
+#include "core/errors.h"
+#include "core/trainer/checkpoint.h"
+#include "experiments/training_run.h"
+#include "tests/training/run_fixtures.h"
+
+namespace skipframe {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::fresh_run_dir;
+using testing::slurp;
+
+// ---- the program as a child process ----
+
+struct Child {
+  pid_t pid = -1;
+  int err_fd = -1;  // the child's stderr
+};
+
+Child spawn_skipframe(const std::vector<std::string>& arguments) {
+  int fds[2];
+  if (::pipe(fds) != 0) throw std::runtime_error("pipe failed");
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::dup2(fds[1], STDERR_FILENO);
+    const int null = ::open("/dev/null", O_RDWR);
+    ::dup2(null, STDOUT_FILENO);
+    ::dup2(null, STDIN_FILENO);
+    ::close(fds[0]);
+    ::close(fds[1]);
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(SKIPFRAME_BINARY));
+    for (const std::string& argument : arguments) argv.push_back(const_cast<char*>(argument.c_str()));
+    argv.push_back(nullptr);
+    ::execv(SKIPFRAME_BINARY, argv.data());
+    ::_exit(127);
+  }
+  ::close(fds[1]);
+  return {pid, fds[0]};
+}
+
+// Reads the child's stderr until `lines` lines have come (or it closes), then waits `delay_ms` and
+// kills it with SIGKILL. Returns its exit status, or -1 when the kill got it. `log` collects what it
+// printed.
+int kill_after(Child child, int lines, int delay_ms, std::string& log) {
+  int seen = 0;
+  char c;
+  while (seen < lines && ::read(child.err_fd, &c, 1) == 1) {
+    log += c;
+    if (c == '\n') ++seen;
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+  ::kill(child.pid, SIGKILL);
+  int status = 0;
+  ::waitpid(child.pid, &status, 0);
+  // Drain what it wrote before dying (for the failure message).
+  char buffer[4096];
+  ssize_t n;
+  while ((n = ::read(child.err_fd, buffer, sizeof buffer)) > 0) log.append(buffer, n);
+  ::close(child.err_fd);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+int run_to_end(Child child, std::string& log) {
+  char buffer[4096];
+  ssize_t n;
+  while ((n = ::read(child.err_fd, buffer, sizeof buffer)) > 0) log.append(buffer, n);
+  ::close(child.err_fd);
+  int status = 0;
+  ::waitpid(child.pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// ---- logs ----
+
+using Table = std::vector<std::vector<std::string>>;
+
+Table read_csv(const fs::path& path) {
+  Table rows;
+  std::istringstream in(slurp(path));
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::istringstream cells_in(line);
+    std::string cell;
+    while (std::getline(cells_in, cell, ',')) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+// The table without the named (wall-clock) columns.
+Table without(Table table, const std::vector<std::string>& columns) {
+  if (table.empty()) return table;
+  std::vector<std::size_t> drop;
+  for (std::size_t i = 0; i < table[0].size(); ++i) {
+    if (std::find(columns.begin(), columns.end(), table[0][i]) != columns.end()) drop.push_back(i);
+  }
+  for (auto& row : table) {
+    for (auto it = drop.rbegin(); it != drop.rend(); ++it) {
+      if (*it < row.size()) row.erase(row.begin() + static_cast<long>(*it));
+    }
+  }
+  return table;
+}
+
+std::vector<std::string> column(const Table& table, const std::string& name) {
+  std::vector<std::string> values;
+  const auto at = std::find(table[0].begin(), table[0].end(), name) - table[0].begin();
+  for (std::size_t row = 1; row < table.size(); ++row) values.push_back(table[row][at]);
+  return values;
+}
+
+// ---- runs ----
+
+Config state_run() {
+  Config config;
+  config.set_string("run.task", "cartpole-swingup");
+  config.set_string("run.method", "sac_idm");
+  config.set_string("run.obs", "states");
+  config.set_int("run.seed", 2);
+  config.set_int("run.env_steps", 2400);
+  config.set_int("run.eval_every", 600);
+  config.set_int("run.eval_episodes", 1);
+  config.set_int("run.log_every", 200);
+  config.set_int("run.checkpoint_every", 300);  // not a multiple of K = 8: inside episodes
+  config.set_int("run.threads", 1);
+  config.set_int("env.action_repeat", 8);
+  config.set_int("train.seed_agent_steps", 20);
+  config.set_int("train.batch_size", 16);
+  config.set_int("buffer.d1_capacity", 1000);
+  config.set_int("buffer.d2_capacity", 7000);
+  config.set_int("agent.hidden_dim", 64);
+  config.set_int("agent.feature_dim", 16);
+  config.set_int("agent.idm_hidden_dim", 32);
+  return config;
+}
+
+Config pixel_run() {
+  Config config = testing::tiny_pixel_run("sac_idm", 4);
+  config.set_int("run.threads", 1);
+  config.set_string("env.render_quality", "fast");
+  config.set_int("run.checkpoint_every", 100);
+  return config;
+}
+
+fs::path write_config(const fs::path& dir, const Config& config) {
+  const fs::path file = dir / "input.toml";
+  std::ofstream(file) << config.to_toml();
+  return file;
+}
+
+// The reference run, then the same run killed `kills` times at random points and resumed each
+// time; both must end with the same logs.
+void check_killed_and_resumed(const std::string& name, const Config& config, int kills, std::uint32_t seed) {
+  const fs::path scratch = fresh_run_dir(name + "_" + std::to_string(::getpid()));
+  const fs::path config_file = write_config(scratch, config);
+  const fs::path reference = scratch / "reference", resumed = scratch / "resumed";
+  // The uninterrupted run in this process (the same libraries as the program's).
+  fs::create_directories(reference);
+  execute_run(prepare_run(config), reference);
+
+  // SKIPFRAME_KILL_SEED=N draws other kill points (soak testing); the draws are printed.
+  if (const char* text = std::getenv("SKIPFRAME_KILL_SEED")) seed = static_cast<std::uint32_t>(std::stoul(text));
+  std::mt19937 random(seed);
+  std::string history;
+  for (int kill = 0; kill <= kills; ++kill) {
+    std::vector<std::string> arguments = {"train", "--resume", resumed.string()};
+    if (kill == 0) arguments = {"train", "--config", config_file.string(), "--out", resumed.string()};
+    Child child = spawn_skipframe(arguments);
+    std::string child_log;
+    if (kill == kills) {
+      ASSERT_EQ(run_to_end(child, child_log), 0) << history << child_log;
+      break;
+    }
+    // After 1-4 lines (evaluations, checkpoints, the resume line) and a further 0-150 ms: the kill
+    // lands anywhere, inside an update, a checkpoint write or a log row.
+    const int lines = std::uniform_int_distribution<int>(1, 4)(random);
+    const int delay = std::uniform_int_distribution<int>(0, 150)(random);
+    const int status = kill_after(child, lines, delay, child_log);
+    history += "--- kill " + std::to_string(kill) + " after " + std::to_string(lines) + " lines + " +
+               std::to_string(delay) + " ms (exit " + std::to_string(status) + ")\n" + child_log;
+    if (status == 0) break;  // it finished before the kill: nothing left to resume
+  }
+  SCOPED_TRACE(history);
+  for (std::size_t at = history.find("--- kill"); at != std::string::npos; at = history.find("--- kill", at + 1)) {
+    std::cout << history.substr(at, history.find('\n', at) - at) << "\n";
+  }
+
+  const Table reference_eval = read_csv(reference / "eval.csv"), resumed_eval = read_csv(resumed / "eval.csv");
+  EXPECT_EQ(without(resumed_eval, {"wall_s"}), without(reference_eval, {"wall_s"}));
+  const Table reference_train = read_csv(reference / "train.csv"), resumed_train = read_csv(resumed / "train.csv");
+  EXPECT_EQ(column(resumed_train, "env_step"), column(reference_train, "env_step"));
+  EXPECT_EQ(without(resumed_train, {"wall_s", "env_steps_per_s"}), without(reference_train, {"wall_s", "env_steps_per_s"}));
+  EXPECT_TRUE(fs::exists(resumed / "summary.json"));
+  EXPECT_TRUE(fs::is_directory(resumed / "checkpoint"));
+  for (const auto& entry : fs::directory_iterator(resumed)) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+  }
+  fs::remove_all(scratch);
+}
+
+TEST(CheckpointResume, StateRunKilledAtRandomPointsEndsLikeTheUninterruptedRun) {
+  check_killed_and_resumed("kill_states", state_run(), 3, 11);
+}
+
+TEST(CheckpointResume, PixelRunKilledAtRandomPointsEndsLikeTheUninterruptedRun) {
+  check_killed_and_resumed("kill_pixels", pixel_run(), 2, 12);
+}
+
+// ---- refusals: one error line, exit 2, the directory unchanged ----
+
+std::map<std::string, std::string> snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (entry.is_regular_file()) files[fs::relative(entry.path(), dir).string()] = slurp(entry.path());
+  }
+  return files;
+}
+
+class FinishedStateRun : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(fresh_run_dir("finished_" + std::to_string(::getpid())));
+    Config config = state_run();
+    config.set_int("run.env_steps", 400);
+    fs::create_directories(*dir_ / "run");
+    execute_run(prepare_run(config), *dir_ / "run");
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete dir_;
+  }
+  // A copy of the finished run without summary.json: resumable from its final checkpoint.
+  fs::path unfinished_copy(const std::string& name) {
+    const fs::path copy = *dir_ / name;
+    fs::remove_all(copy);
+    fs::copy(*dir_ / "run", copy, fs::copy_options::recursive);
+    fs::remove(copy / "summary.json");
+    return copy;
+  }
+  static fs::path* dir_;
+};
+fs::path* FinishedStateRun::dir_ = nullptr;
+
+// In this process, through resume_run (what `train --resume` calls after its own checks).
+void expect_refused_in_process(const fs::path& dir, const std::string& message_part) {
+  const auto before = snapshot(dir);
+  try {
+    resume_run(prepare_run(Config::load_file(dir / "config.toml")), dir);
+    ADD_FAILURE() << "resume of " << dir << " was not refused";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find(message_part), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(snapshot(dir), before) << "the refused resume changed " << dir;
+}
+
+// Through the program: one error line, exit status 2.
+void expect_refused(const fs::path& dir, const std::string& message_part) {
+  const auto before = snapshot(dir);
+  std::string log;
+  EXPECT_EQ(run_to_end(spawn_skipframe({"train", "--resume", dir.string()}), log), 2) << log;
+  EXPECT_NE(log.find("skipframe: error: "), std::string::npos) << log;
+  EXPECT_NE(log.find(message_part), std::string::npos) << log;
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1) << log;
+  EXPECT_EQ(snapshot(dir), before) << "the refused resume changed " << dir;
+}
+
+TEST_F(FinishedStateRun, ResumeOfAFinishedRunSaysSoAndChangesNothing) {
+  const auto before = snapshot(*dir_ / "run");
+  std::string log;
+  EXPECT_EQ(run_to_end(spawn_skipframe({"train", "--resume", (*dir_ / "run").string()}), log), 0) << log;
+  EXPECT_EQ(snapshot(*dir_ / "run"), before);
+}
+
+TEST_F(FinishedStateRun, ResumeFromTheFinalCheckpointOnlyWritesTheSummary) {
+  const fs::path copy = unfinished_copy("final_checkpoint");
+  const std::string eval = slurp(copy / "eval.csv"), train = slurp(copy / "train.csv");
+  const TrainingSummary summary = resume_run(prepare_run(Config::load_file(copy / "config.toml")), copy);
+  EXPECT_EQ(summary.env_steps, 400);
+  EXPECT_EQ(slurp(copy / "checkpoint" / "MANIFEST.json"), slurp(*dir_ / "run" / "checkpoint" / "MANIFEST.json"))
+      << "the final checkpoint was written again";
+  EXPECT_TRUE(fs::exists(copy / "summary.json"));
+  EXPECT_EQ(slurp(copy / "eval.csv"), eval);
+  EXPECT_EQ(slurp(copy / "train.csv"), train);
+}
+
+TEST_F(FinishedStateRun, WithoutACheckpointTheRunStartsAgainFromScratch) {
+  // Killed before its first checkpoint, mid-row: the logs are dropped and the run redone.
+  const fs::path copy = unfinished_copy("no_checkpoint");
+  fs::remove_all(copy / "checkpoint");
+  std::ofstream(copy / "eval.csv", std::ios::app) << "400,12";
+  resume_run(prepare_run(Config::load_file(copy / "config.toml")), copy);
+  EXPECT_EQ(without(read_csv(copy / "eval.csv"), {"wall_s"}), without(read_csv(*dir_ / "run" / "eval.csv"), {"wall_s"}));
+  EXPECT_EQ(without(read_csv(copy / "train.csv"), {"wall_s", "env_steps_per_s"}),
+            without(read_csv(*dir_ / "run" / "train.csv"), {"wall_s", "env_steps_per_s"}));
+  EXPECT_TRUE(fs::exists(copy / "summary.json"));
+}
+
+TEST_F(FinishedStateRun, CorruptCheckpointIsRefused) {
+  const fs::path copy = unfinished_copy("corrupt");
+  {
+    std::fstream file(copy / "checkpoint" / "replay.bin", std::ios::in | std::ios::out | std::ios::binary);
+    file.seekg(100);
+    const char byte = static_cast<char>(file.get());
+    file.seekp(100);
+    file.put(static_cast<char>(byte ^ 0x5a));
+  }
+  expect_refused(copy, "does not match the hash");
+}
+
+TEST_F(FinishedStateRun, CheckpointWithoutItsManifestIsRefused) {
+  const fs::path copy = unfinished_copy("no_manifest");
+  fs::remove(copy / "checkpoint" / "MANIFEST.json");
+  expect_refused_in_process(copy, "has no MANIFEST.json");
+}
+
+TEST_F(FinishedStateRun, TruncatedCheckpointFileIsRefused) {
+  const fs::path copy = unfinished_copy("truncated");
+  fs::resize_file(copy / "checkpoint" / "agent.pt", fs::file_size(copy / "checkpoint" / "agent.pt") / 2);
+  expect_refused_in_process(copy, "agent.pt has");
+}
+
+TEST_F(FinishedStateRun, EditedConfigIsRefused) {
+  const fs::path copy = unfinished_copy("edited");
+  std::string text = slurp(copy / "config.toml");
+  const auto at = text.find("seed = 2");
+  ASSERT_NE(at, std::string::npos) << text;
+  text.replace(at, 8, "seed = 3");
+  std::ofstream(copy / "config.toml") << text;
+  expect_refused_in_process(copy, "run.seed");
+}
+
+TEST_F(FinishedStateRun, HalfWrittenCheckpointDirectoryIsIgnored) {
+  // A process killed while writing leaves checkpoint.tmp-*: it is never loaded, and removed.
+  const fs::path copy = unfinished_copy("half_written");
+  fs::create_directory(copy / "checkpoint.tmp-99999-0");
+  std::ofstream(copy / "checkpoint.tmp-99999-0" / "agent.pt") << "half";
+  EXPECT_TRUE(find_checkpoint(copy).has_value());
+  resume_run(prepare_run(Config::load_file(copy / "config.toml")), copy);
+  EXPECT_FALSE(fs::exists(copy / "checkpoint.tmp-99999-0"));
+  EXPECT_TRUE(fs::exists(copy / "summary.json"));
+}
+
+TEST_F(FinishedStateRun, OnlyAHalfWrittenCheckpointMeansNoCheckpoint) {
+  const fs::path copy = unfinished_copy("only_temporary");
+  fs::rename(copy / "checkpoint", copy / "checkpoint.tmp-99999-1");
+  fs::remove(copy / "checkpoint.tmp-99999-1" / "MANIFEST.json");
+  EXPECT_FALSE(find_checkpoint(copy).has_value());
+  EXPECT_FALSE(has_checkpoint(copy));
+}
+
+TEST(CheckpointResume, ResumeOfADirectoryThatIsNotARunIsRefused) {
+  const fs::path dir = fresh_run_dir("not_a_run_" + std::to_string(::getpid()));
+  std::ofstream(dir / "notes.txt") << "hello";
+  expect_refused(dir, "not a run directory");
+  std::string log;
+  EXPECT_EQ(run_to_end(spawn_skipframe({"train", "--resume", (dir / "missing").string()}), log), 2) << log;
+  EXPECT_NE(log.find("no such directory"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(dir / "missing"));
+  fs::remove_all(dir);
+}
+
+TEST(CheckpointResume, ResumeTakesNoOtherOption) {
+  std::string log;
+  EXPECT_EQ(run_to_end(spawn_skipframe({"train", "--resume", "/tmp", "--seed", "3"}), log), 2) << log;
+  EXPECT_NE(log.find("excludes"), std::string::npos) << log;
+}
+
+}  // namespace
+}  // namespace skipframe
