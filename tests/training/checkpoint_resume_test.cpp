@@ -27,6 +27,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::fresh_run_dir;
+using testing::read_csv;
 using testing::slurp;
 
 // ---- the program as a child process ----
@@ -93,20 +94,6 @@ int run_to_end(Child child, std::string& log) {
 // ---- logs ----
 
 using Table = std::vector<std::vector<std::string>>;
-
-Table read_csv(const fs::path& path) {
-  Table rows;
-  std::istringstream in(slurp(path));
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::istringstream cells_in(line);
-    std::string cell;
-    while (std::getline(cells_in, cell, ',')) cells.push_back(cell);
-    rows.push_back(cells);
-  }
-  return rows;
-}
 
 // The table without the named (wall-clock) columns.
 Table without(Table table, const std::vector<std::string>& columns) {

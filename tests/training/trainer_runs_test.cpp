@@ -14,21 +14,8 @@ namespace {
 
 using testing::fresh_run_dir;
 using testing::slurp;
+using testing::read_csv;
 using testing::tiny_pixel_run;
-
-std::vector<std::vector<std::string>> read_csv(const std::filesystem::path& path) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream in(slurp(path));
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::istringstream cells_in(line);
-    std::string cell;
-    while (std::getline(cells_in, cell, ',')) cells.push_back(cell);
-    rows.push_back(cells);
-  }
-  return rows;
-}
 
 class EveryMethod : public ::testing::TestWithParam<std::string> {};
 
