@@ -26,6 +26,13 @@ if [ ${#missing[@]} -gt 0 ]; then
   echo "setup: installing ${missing[*]}"
   as_root=()
   [ "$(id -u)" -eq 0 ] || as_root=(sudo)
+  # munge's post-install script runs as the munge user, which must be able to enter /. A root
+  # directory made by `mktemp -d` (some chroots and container builds) is 0700 and makes it fail;
+  # on a normal system / is already 0755 and nothing changes.
+  if [ -n "$(find / -maxdepth 0 ! -perm -o+x 2>/dev/null)" ]; then
+    echo "setup: / is not searchable by other users (mode $(stat -c %a /)); adding o+rx so that munge installs"
+    "${as_root[@]}" chmod o+rx /
+  fi
   export DEBIAN_FRONTEND=noninteractive
   "${as_root[@]}" apt-get update -qq
   "${as_root[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
