@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <pwd.h>
 #include <signal.h>
+#include <sys/mount.h>
+#include <sys/vfs.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -13,6 +15,7 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "tests/cli/program_runner.h"
 
@@ -46,10 +49,48 @@ std::string short_hostname() {
   return host.substr(0, host.find('.'));
 }
 
+// slurmd initialises its cgroup plugin whatever the proctrack and task plugins, and fails when
+// nothing is mounted on /sys/fs/cgroup: the case in a chroot whose /sys is a plain bind mount. As
+// root, the test then mounts what slurmd's autodetection looks for, for its own lifetime: on a
+// cgroup v1 (or hybrid) host a tmpfs with the named `systemd` hierarchy, on a v2 host the unified
+// hierarchy (with cgroup.conf's IgnoreSystemd, as there is no systemd to ask). On a normal system
+// /sys/fs/cgroup is mounted and nothing is touched.
+class CgroupMountForSlurmd {
+ public:
+  explicit CgroupMountForSlurmd(const fs::path& conf_dir) {
+    struct statfs info {};
+    constexpr long kSysfsMagic = 0x62656572;
+    if (::statfs("/sys/fs/cgroup", &info) != 0 || info.f_type != kSysfsMagic || ::geteuid() != 0) return;
+    const bool v1_host = slurp("/proc/self/cgroup").find(":name=systemd:") != std::string::npos;
+    if (v1_host) {
+      if (::mount("cgroup_root", "/sys/fs/cgroup", "tmpfs", 0, "size=1m,mode=755") != 0) return;
+      mounted_.push_back("/sys/fs/cgroup");
+      fs::create_directories("/sys/fs/cgroup/systemd");
+      if (::mount("cgroup", "/sys/fs/cgroup/systemd", "cgroup", 0, "none,name=systemd") == 0)
+        mounted_.push_back("/sys/fs/cgroup/systemd");
+    } else {
+      if (::mount("cgroup2", "/sys/fs/cgroup", "cgroup2", 0, nullptr) != 0) return;
+      mounted_.push_back("/sys/fs/cgroup");
+      std::ofstream(conf_dir / "cgroup.conf") << "IgnoreSystemd=yes\n";
+    }
+  }
+  ~CgroupMountForSlurmd() {
+    for (auto it = mounted_.rbegin(); it != mounted_.rend(); ++it) ::umount2(it->c_str(), MNT_DETACH);
+  }
+  std::string describe() const {
+    std::string text;
+    for (const std::string& m : mounted_) text += "mounted for slurmd: " + m + "\n";
+    return text;
+  }
+
+ private:
+  std::vector<std::string> mounted_;
+};
+
 // A single-node cluster in `dir`: started by the constructor, stopped by the destructor.
 class LocalSlurm {
  public:
-  explicit LocalSlurm(const fs::path& dir) : dir_(dir) {
+  explicit LocalSlurm(const fs::path& dir) : dir_(dir), cgroups_((fs::create_directories(dir), dir)) {
     const std::string host = short_hostname();
     const std::string user = ::getpwuid(::geteuid())->pw_name;
     const int port = 20000 + ::getpid() % 20000;  // away from the defaults and from a parallel test
@@ -57,7 +98,9 @@ class LocalSlurm {
     fs::create_directories(dir / "spool");
     std::ofstream(dir / "slurm.conf")
         << "ClusterName=skipframe-test\n"
-        << "SlurmctldHost=" << host << "\n"
+        // Addresses given: a chroot's /etc/hosts may not know this host's name, and every lookup
+        // would wait for a resolver timeout.
+        << "SlurmctldHost=" << host << "(127.0.0.1)\n"
         << "SlurmctldPort=" << port << "\nSlurmdPort=" << port + 1 << "\n"
         // auth/none still exists in Slurm 22.05 (Debian 12) and needs no munge key or daemon.
         << "AuthType=auth/none\nCredType=cred/none\n"
@@ -71,7 +114,7 @@ class LocalSlurm {
         << "SelectType=select/cons_tres\nSelectTypeParameters=CR_CPU\n"
         << "JobAcctGatherType=jobacct_gather/none\nAccountingStorageType=accounting_storage/none\n"
         << "MpiDefault=none\nReturnToService=2\n"
-        << "NodeName=" << host << " CPUs=2 RealMemory=2000 State=UNKNOWN\n"
+        << "NodeName=" << host << " NodeAddr=127.0.0.1 CPUs=2 RealMemory=2000 State=UNKNOWN\n"
         << "PartitionName=debug Nodes=" << host << " Default=YES MaxTime=INFINITE State=UP\n";
     ::setenv("SLURM_CONF", (dir / "slurm.conf").c_str(), 1);  // for sbatch, squeue, sinfo: ours
     start_ = capture("slurmctld -f " + (dir / "slurm.conf").string()) + capture("slurmd -f " + (dir / "slurm.conf").string());
@@ -90,11 +133,13 @@ class LocalSlurm {
 
   // Waits until the node is idle; false with `why` set when it does not come up.
   bool wait_until_idle(std::string& why) {
-    for (int i = 0; i < 300; ++i) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (std::chrono::steady_clock::now() < deadline) {
       if (capture("sinfo -h -o %T").find("idle") == 0) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      if (slurp(dir_ / "slurmd.log").find("slurmd initialization failed") != std::string::npos) break;  // no use waiting
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
     }
-    why = "starting: " + start_ + "\nsinfo: " + capture("sinfo") + "\nslurmctld.log:\n" + slurp(dir_ / "slurmctld.log") +
+    why = cgroups_.describe() + "starting: " + start_ + "\nsinfo: " + capture("sinfo") + "\nslurmctld.log:\n" + slurp(dir_ / "slurmctld.log") +
           "\nslurmd.log:\n" + slurp(dir_ / "slurmd.log");
     return false;
   }
@@ -104,6 +149,7 @@ class LocalSlurm {
   fs::path ctld_pid() const { return dir_ / "slurmctld.pid"; }
   fs::path slurmd_pid() const { return dir_ / "slurmd.pid"; }
   fs::path dir_;
+  CgroupMountForSlurmd cgroups_;  // before the daemons start; unmounted after they stop
   std::string start_;
 };
 
