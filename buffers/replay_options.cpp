@@ -36,6 +36,10 @@ void validate(const ReplayOptions& options) {
   if (options.frame_stack < 1 || options.frame_stack > kMaxFrameStack) {
     usage_error("frame_stack = {} is out of range: it must be in 1..{}", options.frame_stack, kMaxFrameStack);
   }
+  if (options.physics_state_dim < 0 || options.physics_state_dim > 100000) {
+    usage_error("physics_state_dim = {} is out of range: it must be in 0..100000 (0: keep no physics states)",
+                options.physics_state_dim);
+  }
   if (options.action_dim < 1) usage_error("action_dim = {} is out of range: it must be >= 1", options.action_dim);
   if (options.d1_capacity < 1 || options.d1_capacity > kMaxCapacity) {
     usage_error("d1_capacity = {} is out of range: it must be in 1..{} transitions", options.d1_capacity, kMaxCapacity);

@@ -35,6 +35,10 @@ struct ReplayOptions {
   // the decision frames (FrameRendering::LastOnly).
   bool store_skipped_frames = true;
 
+  // Values of the simulator state kept with every stored frame (EnvSpec::physics_state_dim), for
+  // the pseudo-action probe; 0 keeps none.
+  int physics_state_dim = 0;
+
   FrameCompression compression = FrameCompression::None;  // pixels only
   // With compression: every frame is encoded against its group's raw anchor frame; a group is
   // this many stored frames of one episode (FrameStore). 0 encodes each frame on its own.

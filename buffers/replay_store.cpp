@@ -40,6 +40,18 @@ ReplayStore::ReplayStore(const ReplayOptions& options)
 // ---- Feeding ----
 
 std::int64_t ReplayStore::append_frame(const TimeStep& time_step, bool starts_episode) {
+  const std::int64_t frame = append_frame_data(time_step, starts_episode);
+  if (options_.physics_state_dim > 0) {
+    if (time_step.physics.size() != static_cast<std::size_t>(options_.physics_state_dim)) {
+      throw std::invalid_argument(fmt::format("ReplayStore: a frame has {} physics values; this store keeps {}",
+                                              time_step.physics.size(), options_.physics_state_dim));
+    }
+    for (double value : time_step.physics) physics_.push_back(value);
+  }
+  return frame;
+}
+
+std::int64_t ReplayStore::append_frame_data(const TimeStep& time_step, bool starts_episode) {
   if (options_.observation_kind == ObservationKind::Pixels) {
     if (time_step.pixels.size() != options_.frame_bytes()) {
       throw std::invalid_argument(fmt::format("ReplayStore: a frame has {} bytes of pixels; this store holds {} ({})",
@@ -193,6 +205,11 @@ void ReplayStore::release_unneeded() {
     }
   }
   frames_.release_before(keep_frame);
+  if (options_.physics_state_dim > 0) {
+    const std::int64_t dim = options_.physics_state_dim;
+    const std::int64_t physics_begin = physics_.begin_id() / dim;
+    if (keep_frame > physics_begin) physics_.pop_front(static_cast<std::size_t>((keep_frame - physics_begin) * dim));
+  }
   const std::int64_t actions_begin = actions_.begin_id() / options_.action_dim;
   if (keep_action > actions_begin) {
     actions_.pop_front(static_cast<std::size_t>((keep_action - actions_begin) * options_.action_dim));
@@ -349,6 +366,27 @@ void ReplayStore::fill_row(const Transition& transition, bool skipped, int row, 
   batch.env_steps[row] = transition.env_step;
 }
 
+// ---- Physics states ----
+
+std::pair<std::int64_t, std::int64_t> ReplayStore::newest_frame_ids(ReplayView view, std::int64_t position) const {
+  const FifoRing<Transition>& transitions = ring(view);
+  if (position < 0 || position >= static_cast<std::int64_t>(transitions.size())) {
+    throw std::out_of_range(fmt::format("ReplayStore::newest_frame_ids: position {} of {}, which holds {}", position,
+                                        to_string(view), transitions.size()));
+  }
+  const Transition& transition = transitions[static_cast<std::size_t>(position)];
+  return {transition.obs_frame, transition.obs_frame + transition.next_frame_offset};
+}
+
+const double* ReplayStore::physics_state(std::int64_t frame_id) const {
+  if (options_.physics_state_dim == 0) return nullptr;
+  const std::int64_t dim = options_.physics_state_dim;
+  if (frame_id * dim < physics_.begin_id() || (frame_id + 1) * dim > physics_.end_id()) {
+    throw std::out_of_range(fmt::format("ReplayStore::physics_state: frame {} is not held", frame_id));
+  }
+  return &physics_.at_id(frame_id * dim);
+}
+
 // ---- Accounting ----
 
 std::int64_t ReplayStore::held_env_steps() const {
@@ -365,6 +403,7 @@ ReplayMemory ReplayStore::memory() const {
   memory.frame_allocated_bytes = frames_.allocated_bytes();
   memory.index_bytes = static_cast<std::int64_t>(d1_.allocated_bytes() + d2_.allocated_bytes() +
                                                  actions_.allocated_bytes());
+  memory.physics_bytes = static_cast<std::int64_t>(physics_.allocated_bytes());
   return memory;
 }
 

@@ -22,6 +22,8 @@
 // Decision frames only (ReplayOptions::store_skipped_frames = false). Only o_0, o_K, o_2K, ... and
 // o_T are stored; D1 is as above; D2 is absent. K = 1 has no skipped frames: D2 is absent too.
 //
+// Physics. With ReplayOptions::physics_state_dim > 0 each stored frame also keeps the env step's
+// simulator state (TimeStep::physics, float64), dropped together with the frame.
 // Memory. Each frame is stored once, encoded by the FrameStore; a transition is a 40-byte record
 // (frame id, episode offset, action id, reward, weight) whose stacks are computed when sampled.
 // D1 and D2 are FIFO rings of their own capacities: the oldest transition leaves first, and a
@@ -36,6 +38,7 @@
 #include <filesystem>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "buffers/fifo_ring.h"
@@ -55,10 +58,11 @@ const char* to_string(ReplayView view);
 
 struct ReplayMemory {
   std::int64_t frames = 0;                 // frames held
+  std::int64_t physics_bytes = 0;          // the physics states kept with them (allocated)
   std::int64_t frame_payload_bytes = 0;    // their encodings (anchors and raw frames in full)
   std::int64_t frame_allocated_bytes = 0;  // the frame store's blocks and index
   std::int64_t index_bytes = 0;            // D1, D2 and the actions
-  std::int64_t total_bytes() const { return frame_allocated_bytes + index_bytes; }
+  std::int64_t total_bytes() const { return frame_allocated_bytes + index_bytes + physics_bytes; }
 };
 
 class ReplayStore {
@@ -97,6 +101,14 @@ class ReplayStore {
   // Sizes `batch` as sampling does on first use, e.g. to wrap its arrays as tensors beforehand.
   void prepare_batch(TransitionBatch& batch, int batch_size, ReplayView view) const;
 
+  // ---- Physics states (ReplayOptions::physics_state_dim > 0) ----
+  // Frame ids of a transition's newest obs frame o_u and of next_obs's newest frame (o_{u+K} in
+  // D2), and the simulator state stored with a frame: physics_state_dim values, or nullptr when
+  // the store keeps none. For the pseudo-action probe, which restores o_u and steps to o_{u+K}.
+  std::pair<std::int64_t, std::int64_t> newest_frame_ids(ReplayView view, std::int64_t position) const;
+  const double* physics_state(std::int64_t frame_id) const;
+  bool has_physics() const { return options_.physics_state_dim > 0; }
+
   // ---- Accounting ----
   std::int64_t env_steps_added() const { return env_steps_; }
   // Env steps from the oldest transition held (in either view) to the newest env step added.
@@ -134,7 +146,8 @@ class ReplayStore {
     std::int64_t window_action = -1;  // id of a_{t-K}, whose D2 window awaits a_t; -1 at t = 0
   };
 
-  std::int64_t append_frame(const TimeStep& time_step, bool starts_episode);
+  std::int64_t append_frame(const TimeStep& time_step, bool starts_episode);  // frame and physics
+  std::int64_t append_frame_data(const TimeStep& time_step, bool starts_episode);
   std::int64_t push_action(const std::vector<double>& action);
   void push(FifoRing<Transition>& view, std::int64_t capacity, const Transition& transition);
   // Frame ids of a transition: ids[0..F-1] its obs stack oldest first, ids[F] next_obs's newest.
@@ -151,6 +164,7 @@ class ReplayStore {
   FrameStore frames_;
   FifoRing<Transition> d1_;
   FifoRing<Transition> d2_;
+  FifoRing<double> physics_;  // frame id f occupies [f * physics_state_dim, (f + 1) * physics_state_dim)
   FifoRing<float> actions_;  // action id a occupies elements [a * action_dim, (a + 1) * action_dim)
   EpisodeCursor episode_;
   std::vector<double> window_rewards_;   // r_{t-K+1..t}: the first half of the awaiting D2 window

@@ -4,6 +4,7 @@
 //   counters   env steps added, the open episode's cursor and its awaiting window's rewards
 //   D1, D2     first id, count, then the 40-byte transition records
 //   actions    first id, count, then the float32 values
+//   physics    first id, count, then the float64 simulator states kept with the frames
 //   frames     the FrameStore's own section: live frames as encoded, with their references
 #include <limits>
 #include <string>
@@ -17,7 +18,7 @@ namespace skipframe {
 namespace {
 
 constexpr char kTag[] = "skipframe replay store";
-constexpr std::uint32_t kFormatVersion = 1;
+constexpr std::uint32_t kFormatVersion = 2;  // 2: physics states
 
 template <typename T>
 void write_ring(BinaryFileWriter& out, const FifoRing<T>& ring) {
@@ -56,7 +57,8 @@ std::vector<SavedOption> layout_options(const ReplayOptions& options) {
           {"d2_capacity", options.resolved_d2_capacity()},
           {"store_skipped_frames", options.store_skipped_frames ? 1 : 0},
           {"compression", static_cast<std::int64_t>(options.compression)},
-          {"reference_interval", options.reference_interval}};
+          {"reference_interval", options.reference_interval},
+          {"physics_state_dim", options.physics_state_dim}};
 }
 
 }  // namespace
@@ -81,6 +83,7 @@ void ReplayStore::save(const std::filesystem::path& path) const {
   write_ring(out, d1_);
   write_ring(out, d2_);
   write_ring(out, actions_);
+  write_ring(out, physics_);
   frames_.save(out);
   out.commit();
 }
@@ -120,7 +123,13 @@ void ReplayStore::load(const std::filesystem::path& path) {
     read_ring(in, d1_, options_.d1_capacity, "D1");
     read_ring(in, d2_, d2_capacity(), "D2");
     read_ring(in, actions_, std::numeric_limits<std::int32_t>::max(), "the actions");
+    read_ring(in, physics_, std::numeric_limits<std::int64_t>::max() / 2, "the physics states");
     frames_.load(in);
+    if (options_.physics_state_dim > 0 &&
+        (physics_.begin_id() != frames_.begin_id() * options_.physics_state_dim ||
+         physics_.end_id() != frames_.end_id() * options_.physics_state_dim)) {
+      usage_error("{} is corrupt: its physics states do not match its frames", file);
+    }
     check_loaded_references(file);
   } catch (...) {
     clear();
@@ -151,6 +160,7 @@ void ReplayStore::clear() {
   d1_.reset(0);
   d2_.reset(0);
   actions_.reset(0);
+  physics_.reset(0);
   episode_ = EpisodeCursor{};
   window_rewards_.clear();
   env_steps_ = 0;

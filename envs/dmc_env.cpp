@@ -27,6 +27,9 @@ DmcEnv::DmcEnv(std::unique_ptr<Task> task, const EnvOptions& options)
   std::vector<double> probe;
   task_->observation(physics_, probe);
   spec_.state_dim = static_cast<int>(probe.size());
+  spec_.physics_state_dim = physics_.flat_state_size();
+  spec_.physics_qpos_dim = m->nq;
+  spec_.physics_qvel_dim = m->nv;
   if (options.observation_kind == ObservationKind::Pixels) {
     if (options.image_height < 1 || options.image_width < 1 || options.image_height > 4096 ||
         options.image_width > 4096) {
@@ -87,6 +90,7 @@ void DmcEnv::observe(TimeStep& time_step, bool render) {
   time_step.state.clear();
   time_step.state.reserve(spec_.state_dim);
   task_->observation(physics_, time_step.state);
+  physics_.flat_state(time_step.physics);
   if (render && spec_.observation_kind == ObservationKind::Pixels) {
     time_step.pixels.resize(spec_.frame_bytes());
     render_into(time_step.pixels.data());
@@ -108,6 +112,21 @@ std::vector<std::uint8_t> DmcEnv::render() {
   std::vector<std::uint8_t> frame(3u * height * width);
   render_into(frame.data());
   return frame;
+}
+
+void DmcEnv::restore_physics(const std::vector<double>& flat) {
+  if (static_cast<int>(flat.size()) != spec_.physics_state_dim) {
+    usage_error("{}: a physics state of {} values; this task's has {}", spec_.task, flat.size(),
+                spec_.physics_state_dim);
+  }
+  physics_.set_flat_state(flat.data());
+  episode_running_ = false;  // the episode's step count no longer describes this state
+}
+
+void DmcEnv::step_physics(const std::vector<double>& action) {
+  validate_action(action);
+  task_->apply_action(physics_, action);
+  physics_.step(spec_.n_sub_steps);
 }
 
 std::unique_ptr<DmcEnv> make_env(const std::string& task_name, const EnvOptions& options) {

@@ -38,6 +38,13 @@ class DmcEnv : public Env {
   // created on first use), so the `render` command and pixel probes can use any env.
   void render_into(std::uint8_t* chw_out);
 
+  // The physics-only path of the pseudo-action probe: restore a TimeStep::physics vector, then
+  // apply one control step's action with the task's own sequence (apply_action, n_sub_steps
+  // physics steps), with no reward, observation or episode bookkeeping. Stepping the env itself
+  // (step()) afterwards needs a reset() first.
+  void restore_physics(const std::vector<double>& flat);
+  void step_physics(const std::vector<double>& action);
+
  private:
   void observe(TimeStep& time_step, bool render);
   void validate_action(const std::vector<double>& action) const;

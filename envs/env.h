@@ -30,6 +30,10 @@ struct EnvSpec {
   int episode_steps = 1000;          // control steps per episode (no early termination)
   int default_action_repeat = 1;     // the paper's K for this task
   std::string camera;                // camera the pixels come from
+  // TimeStep::physics: [time, qpos, qvel, act, qacc_warmstart] (Physics::flat_state).
+  int physics_state_dim = 0;
+  int physics_qpos_dim = 0;          // nq: qpos starts at index 1
+  int physics_qvel_dim = 0;          // nv: qvel follows qpos
 
   // states: {state_dim}; pixels: {3, image_height, image_width}.
   std::vector<int> observation_shape() const;
@@ -43,6 +47,8 @@ struct TimeStep {
   double reward = 0.0;    // reward of the step that led here; 0 on First
   double discount = 1.0;  // always 1: DMC episodes end by time limit only
   std::vector<double> state;         // always filled, also in pixel mode
+  std::vector<double> physics;       // the simulator state after the step (EnvSpec::physics_state_dim
+                                     // values): what a pseudo-action probe restores
   std::vector<std::uint8_t> pixels;  // pixel mode: uint8 CHW (3 x H x W, row 0 at the top),
                                      // empty when the step was not rendered
   bool first() const { return type == StepType::First; }

@@ -1,5 +1,6 @@
 #include "envs/physics.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 
@@ -85,6 +86,29 @@ void Physics::set_state(const PhysicsState& s) {
     std::copy(s.qacc_warmstart.begin(), s.qacc_warmstart.end(), data_->qacc_warmstart);
   }
   if (static_cast<int>(s.ctrl.size()) == model_->nu) std::copy(s.ctrl.begin(), s.ctrl.end(), data_->ctrl);
+  mj_forward(model_, data_);
+}
+
+void Physics::flat_state(std::vector<double>& out) const {
+  out.resize(static_cast<std::size_t>(flat_state_size()));
+  double* write = out.data();
+  *write++ = data_->time;
+  write = std::copy(data_->qpos, data_->qpos + model_->nq, write);
+  write = std::copy(data_->qvel, data_->qvel + model_->nv, write);
+  write = std::copy(data_->act, data_->act + model_->na, write);
+  std::copy(data_->qacc_warmstart, data_->qacc_warmstart + model_->nv, write);
+}
+
+void Physics::set_flat_state(const double* flat) {
+  data_->time = *flat++;
+  std::copy(flat, flat + model_->nq, data_->qpos);
+  flat += model_->nq;
+  std::copy(flat, flat + model_->nv, data_->qvel);
+  flat += model_->nv;
+  std::copy(flat, flat + model_->na, data_->act);
+  flat += model_->na;
+  std::copy(flat, flat + model_->nv, data_->qacc_warmstart);
+  // What the previous step's closing mj_step1 computed, so that the next step() starts as it did.
   mj_forward(model_, data_);
 }
 

@@ -40,6 +40,14 @@ class Physics {
   void set_control(const double* action);
 
   PhysicsState state() const;
+
+  // The same state as one flat vector, as stored with every env step (TimeStep::physics):
+  // [time, qpos (nq), qvel (nv), act (na), qacc_warmstart (nv)]. With the warm start included,
+  // restoring it and stepping gives bit for bit the steps that followed the saved one.
+  int flat_state_size() const { return 1 + model_->nq + 2 * model_->nv + model_->na; }
+  void flat_state(std::vector<double>& out) const;
+  // Restores a flat state (flat_state_size() values) and recomputes derived quantities.
+  void set_flat_state(const double* flat);
   // Restores a state saved by state() and recomputes derived quantities (mj_forward).
   void set_state(const PhysicsState& state);
 

@@ -19,6 +19,7 @@
 #include "core/errors.h"
 #include "core/trainer/checkpoint.h"
 #include "core/trainer/evaluator.h"
+#include "core/trainer/pseudo_action_probe.h"
 #include "core/version.h"
 #include "core/video_writer.h"
 #include "envs/action_repeat.h"
@@ -31,6 +32,7 @@ namespace {
 constexpr std::uint32_t kEvalSeedOffset = 100000;
 constexpr std::uint32_t kSeedActionStream = 1;
 constexpr std::uint64_t kSamplingStream = 2;
+constexpr std::uint64_t kProbeStream = 3;
 
 constexpr char kStateTag[] = "skipframe trainer state";
 constexpr std::uint32_t kStateVersion = 1;
@@ -47,10 +49,24 @@ const std::vector<std::string> kTrainMetricColumns = {
     "actor_entropy", "idm_loss",       "extra_critic_loss", "pseudo_action_distance"};
 const std::vector<std::string> kTrainTailColumns = {"d1_size", "d2_size", "env_steps_per_s", "wall_s"};
 
+// Then, on the rows of evaluation steps, the pseudo-action probe (run.probe_samples): the env
+// step it was taken at and each candidate's state and pixel errors (NaN where not measured).
+std::vector<std::string> probe_columns() {
+  std::vector<std::string> columns = {"probe_env_step"};
+  for (const char* error : {"state_error", "pixel_error"}) {
+    for (const std::string& candidate : probe_candidate_names()) {
+      columns.push_back(fmt::format("probe_{}_{}", candidate, error));
+    }
+  }
+  return columns;
+}
+
 std::vector<std::string> train_columns() {
   std::vector<std::string> columns = kTrainCounterColumns;
   columns.insert(columns.end(), kTrainMetricColumns.begin(), kTrainMetricColumns.end());
   columns.insert(columns.end(), kTrainTailColumns.begin(), kTrainTailColumns.end());
+  const std::vector<std::string> probe = probe_columns();
+  columns.insert(columns.end(), probe.begin(), probe.end());
   return columns;
 }
 
@@ -158,7 +174,8 @@ ReplayOptions trainer_replay_options(const TrainerSettings& s, const EnvSpec& sp
   replay.frame_stack = s.frame_stack;
   replay.d1_capacity = s.d1_capacity;
   replay.d2_capacity = s.d2_capacity;
-  replay.store_skipped_frames = uses_skipped_frames;
+  replay.store_skipped_frames = uses_skipped_frames || s.skipped_frames == "store";
+  replay.physics_state_dim = s.physics ? spec.physics_state_dim : 0;
   // Compression applies to pixel frames; state vectors are stored as they are.
   replay.compression = spec.observation_kind == ObservationKind::Pixels ? parse_frame_compression(s.compression)
                                                                          : FrameCompression::None;
@@ -236,7 +253,8 @@ void OffPolicyTrainer::agent_step() {
   const std::vector<double> action = seeding ? uniform_random_action(env_->spec(), seed_actions_)
                                              : agent_.act(stacker_->observation(), ActMode::Sample);
   // Methods that never read D2 render only the decision frames: plain SAC does not pay K renders.
-  const AgentStep step = repeat_->step(action, uses_skipped_ ? FrameRendering::All : FrameRendering::LastOnly);
+  const AgentStep step =
+      repeat_->step(action, store_->options().store_skipped_frames ? FrameRendering::All : FrameRendering::LastOnly);
   episode_actions_.push_back(action);
   env_state_ = step.final_frame().state;
   store_->add_agent_step(step);
@@ -292,6 +310,13 @@ void OffPolicyTrainer::write_train_row() {
   row.push_back(static_cast<double>(store_->has_d2() ? store_->d2_size() : 0));
   row.push_back(seconds > 0 ? (c.env_steps - c.env_steps_at_log) / seconds : 0.0);
   row.push_back(wall_seconds());
+  const std::size_t probe_values = probe_columns().size();
+  if (probe_row_.size() == probe_values) {
+    row.insert(row.end(), probe_row_.begin(), probe_row_.end());
+  } else {
+    row.insert(row.end(), probe_values, std::nan(""));
+  }
+  probe_row_.clear();
   train_log_->write(row);
   c.train_rows = train_log_->rows();
   metrics_.clear();
@@ -299,6 +324,32 @@ void OffPolicyTrainer::write_train_row() {
   c.episodes_since_log = 0;
   c.env_steps_at_log = c.env_steps;
   since_log_.restart();
+}
+
+void OffPolicyTrainer::run_probe() {
+  const TrainerSettings& s = settings_;
+  if (s.probe_samples < 1 || !probe_unavailable_reason(*store_).empty()) return;
+  if (!probe_env_) probe_env_ = make_env(s.task, env_options_for(s));
+  ProbeOptions options;
+  options.samples = s.probe_samples;
+  options.pixel_samples = s.probe_pixel_samples;
+  // Its own stream, a function of the run's seed and the env step only, so a resumed run probes
+  // exactly what the uninterrupted one did and training never sees the probe's draws.
+  options.seed = (static_cast<std::uint64_t>(s.seed) << 32) ^ (kProbeStream << 56) ^
+                 static_cast<std::uint64_t>(counters_.env_steps);
+  const ProbeResult result = probe_pseudo_actions(*store_, *probe_env_, agent_, options);
+  probe_row_ = {static_cast<double>(counters_.env_steps)};
+  for (const bool pixel : {false, true}) {
+    for (const std::string& candidate : probe_candidate_names()) {
+      const auto found = result.candidates.find(candidate);
+      double value = std::nan("");
+      if (found != result.candidates.end()) {
+        if (!pixel) value = found->second.state_error;
+        else if (found->second.pixel_error) value = *found->second.pixel_error;
+      }
+      probe_row_.push_back(value);
+    }
+  }
 }
 
 void OffPolicyTrainer::run_evaluation() {
@@ -513,11 +564,14 @@ TrainingSummary OffPolicyTrainer::run() {
   Counters& c = counters_;
   while (c.env_steps < s.env_steps) {
     agent_step();
-    if (c.env_steps >= c.next_log) {
+    // The last step always evaluates; its probe goes into the train.csv row of the same step.
+    const bool evaluate_now = c.env_steps >= c.next_eval || c.env_steps >= s.env_steps;
+    if (evaluate_now) run_probe();
+    if (c.env_steps >= c.next_log || !probe_row_.empty()) {
       write_train_row();
       while (c.next_log <= c.env_steps) c.next_log += s.log_every;
     }
-    if (c.env_steps >= c.next_eval) {
+    if (evaluate_now) {
       run_evaluation();
       while (c.next_eval <= c.env_steps) c.next_eval += s.eval_every;
     }

@@ -107,6 +107,7 @@ class OffPolicyTrainer {
   void start_episode();  // resets the env from its generator and starts the episode everywhere
   void write_train_row();
   void run_evaluation();
+  void run_probe();  // the pseudo-action probe into probe_row_, when the store allows one
   void print_progress();
   void write_summary();
   double wall_seconds() const { return counters_.wall_before + wall_.seconds(); }
@@ -118,7 +119,7 @@ class OffPolicyTrainer {
   std::filesystem::path run_dir_;
   TrainerOptions options_;
 
-  std::unique_ptr<DmcEnv> env_, eval_env_;
+  std::unique_ptr<DmcEnv> env_, eval_env_, probe_env_;
   std::unique_ptr<ActionRepeat> repeat_;
   bool uses_skipped_ = false;
   std::unique_ptr<ReplayStore> store_;
@@ -136,6 +137,7 @@ class OffPolicyTrainer {
   std::vector<std::vector<double>> episode_actions_;
   std::vector<double> env_state_;  // the last TimeStep's state vector (checked after a replay)
   std::int64_t checkpointed_env_steps_ = -1;
+  std::vector<double> probe_row_;  // the probe's train.csv values until that row is written
 
   TransitionBatch d1_batch_, d2_batch_, extra_batch_;
   Stopwatch wall_, since_progress_, since_log_;

@@ -50,6 +50,10 @@ SettingsTable<TrainerSettings> build_table() {
   table.add("run.checkpoint_every", &S::checkpoint_every, 0, 2000000000,
             "env steps between checkpoints (train --resume); 0 = only the final one");
   table.add("run.video", &S::video, "write DIR/videos/eval_<env_step>.mp4 of each evaluation's first episode");
+  table.add("run.probe_samples", &S::probe_samples, 0, 100000,
+            "skipped-frame transitions the pseudo-action probe replays at each evaluation; 0 = no probe");
+  table.add("run.probe_pixel_samples", &S::probe_pixel_samples, 0, 100000,
+            "of those, how many are also rendered for a pixel error (pixel runs)");
   table.add("env.action_repeat", &S::action_repeat, 0, 1000, "K; 0 = the task's default");
   table.add("env.render_size", &S::render_size, 8, 1024, "rendered frame height and width");
   table.add("env.render_quality", &S::render_quality, {"default", "fast"}, "dm_control's visuals, or fast");
@@ -57,6 +61,9 @@ SettingsTable<TrainerSettings> build_table() {
   table.add("buffer.d1_capacity", &S::d1_capacity, 1, 100000000, "canonical transitions held");
   table.add("buffer.d2_capacity", &S::d2_capacity, 0, 1000000000, "skipped-frame transitions; 0 = (K-1)*1e5");
   table.add("buffer.compression", &S::compression, {"none", "lz4", "zstd"}, "lossless frame compression");
+  table.add("buffer.skipped_frames", &S::skipped_frames, {"auto", "store"},
+            "auto: skipped frames are stored (and rendered) when the method reads D2; store: always, for probes");
+  table.add("buffer.physics", &S::physics, "keep each stored frame's simulator state (for the pseudo-action probe)");
   table.add("train.seed_agent_steps", &S::seed_agent_steps, 1, 100000000, "random-policy agent steps first");
   table.add("train.batch_size", &S::batch_size, 1, 65536, "batch size, from each buffer");
   table.add("train.extra_updates", &S::extra_updates, -1, 64, "M extra critic updates; -1 = the method's");

@@ -26,6 +26,8 @@ struct TrainerSettings {
   std::string device = "cpu";         // cpu | cuda | cuda:N
   int checkpoint_every = 10000;       // env steps between checkpoints (0 = none but the final one)
   bool video = false;                 // DIR/videos/eval_<env_step>.mp4 of each evaluation's first episode
+  int probe_samples = 256;            // pseudo-action probe at each evaluation (train.csv); 0 = none
+  int probe_pixel_samples = 32;       // of those, how many also get a pixel error (pixel runs)
   // ---- env ----
   int action_repeat = 0;              // K; 0 = the task's default
   int render_size = 100;              // rendered frame height and width (crops give 84)
@@ -35,6 +37,8 @@ struct TrainerSettings {
   int d1_capacity = 100000;           // canonical transitions (agent steps)
   int d2_capacity = 0;                // skipped-frame transitions; 0 = (K-1) * 100000
   std::string compression = "zstd";   // none | lz4 | zstd (pixels): zstd keeps K = 8 at paper sizes in 2 GiB
+  std::string skipped_frames = "auto";  // auto: stored when the method reads D2 | store: always (probes)
+  bool physics = true;                // keep the simulator state of every stored frame (probes)
   // ---- train ----
   int seed_agent_steps = 1000;        // random-policy agent steps before learning (1000 K env steps)
   int batch_size = 128;               // from each buffer

@@ -1,0 +1,210 @@
+#include "core/trainer/pseudo_action_probe.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <random>
+
+#include "agents/inverse_dynamics_agent.h"
+#include "buffers/uniform_index.h"
+#include "core/errors.h"
+
+namespace skipframe {
+namespace {
+
+// A coordinate whose recorded end state never varies over the samples still counts, in units of
+// this floor, rather than dividing by zero.
+constexpr double kMinimumScale = 1e-6;
+
+// One candidate's K actions for one sample.
+using ActionSequence = std::vector<std::vector<double>>;
+
+std::vector<double> row_of(const std::vector<float>& values, int row, int width) {
+  return std::vector<double>(values.begin() + static_cast<std::ptrdiff_t>(row) * width,
+                             values.begin() + static_cast<std::ptrdiff_t>(row + 1) * width);
+}
+
+ActionSequence held(const std::vector<double>& action, int k) { return ActionSequence(k, action); }
+
+}  // namespace
+
+const std::vector<std::string>& probe_candidate_names() {
+  static const std::vector<std::string> names = {"recorded", "idm", "average", "hold", "random"};
+  return names;
+}
+
+std::string probe_unavailable_reason(const ReplayStore& store) {
+  if (!store.has_d2()) {
+    return store.options().action_repeat < 2
+               ? "action_repeat = 1 skips no frames, so there are no skipped-frame transitions to probe"
+               : "the run stored decision frames only (its method never reads D2; buffer.skipped_frames = store keeps "
+                 "them)";
+  }
+  if (!store.has_physics()) return "the run kept no physics states (buffer.physics = false)";
+  if (store.d2_size() == 0) return "D2 holds no transitions yet";
+  return "";
+}
+
+ProbeResult probe_pseudo_actions(ReplayStore& store, DmcEnv& env, Agent& agent, const ProbeOptions& options) {
+  const std::string reason = probe_unavailable_reason(store);
+  if (!reason.empty()) usage_error("cannot probe pseudo-actions: {}", reason);
+  if (options.samples < 1) usage_error("probe samples = {} is out of range: it must be >= 1", options.samples);
+  if (options.pixel_samples < 0) {
+    usage_error("probe pixel samples = {} is out of range: it must be >= 0", options.pixel_samples);
+  }
+  const EnvSpec& spec = env.spec();
+  const ReplayOptions& replay = store.options();
+  if (spec.physics_state_dim != replay.physics_state_dim || spec.action_dim != replay.action_dim) {
+    usage_error("cannot probe: the env ({}) has {} physics values and {} actions, the store {} and {}", spec.task,
+                spec.physics_state_dim, spec.action_dim, replay.physics_state_dim, replay.action_dim);
+  }
+  const bool pixels = replay.observation_kind == ObservationKind::Pixels;
+  if (pixels && (spec.image_height != replay.frame_height || spec.image_width != replay.frame_width)) {
+    usage_error("cannot probe: the env renders {}x{}, the store holds {}x{} frames", spec.image_height,
+                spec.image_width, replay.frame_height, replay.frame_width);
+  }
+
+  const int k = replay.action_repeat;
+  const int a = replay.action_dim;
+  const int n = options.samples;
+  const int rendered = pixels ? std::min(options.pixel_samples, n) : 0;
+  std::mt19937_64 generator(options.seed);
+  std::vector<std::int64_t> positions(n);
+  for (std::int64_t& position : positions) {
+    position = static_cast<std::int64_t>(uniform_index(generator, static_cast<std::size_t>(store.d2_size())));
+  }
+  TransitionBatch batch;
+  store.gather(ReplayView::D2, positions, batch);
+
+  auto* inverse_dynamics = dynamic_cast<InverseDynamicsAgent*>(&agent);
+  const bool has_idm = inverse_dynamics != nullptr && inverse_dynamics->has_inverse_dynamics();
+  if (has_idm) inverse_dynamics->infer_pseudo_actions(batch);
+
+  std::vector<std::string> names;
+  for (const std::string& name : probe_candidate_names()) {
+    if (name != "idm" || has_idm) names.push_back(name);
+  }
+
+  // Coordinates compared: qpos and qvel, which follow the time at index 0.
+  const int first = 1;
+  const int coordinates = spec.physics_qpos_dim + spec.physics_qvel_dim;
+  std::vector<std::vector<double>> targets(n);  // recorded end states, [n][coordinates]
+  // [candidate][sample][coordinate]: reached - recorded
+  std::vector<std::vector<std::vector<double>>> differences(names.size(), std::vector<std::vector<double>>(n));
+  std::vector<double> pixel_totals(names.size(), 0.0);
+
+  const std::size_t frame_bytes = spec.frame_bytes();
+  std::vector<std::uint8_t> frame(pixels ? frame_bytes : 0);
+  std::vector<double> start(static_cast<std::size_t>(replay.physics_state_dim));
+  std::vector<double> reached;
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+
+  for (int i = 0; i < n; ++i) {
+    const auto [obs_frame, next_frame] = store.newest_frame_ids(ReplayView::D2, positions[i]);
+    const double* start_state = store.physics_state(obs_frame);
+    const double* end_state = store.physics_state(next_frame);
+    start.assign(start_state, start_state + replay.physics_state_dim);
+    targets[i].assign(end_state + first, end_state + first + coordinates);
+
+    const std::vector<double> first_action = row_of(batch.window_first_actions, i, a);
+    const std::vector<double> second_action = row_of(batch.window_second_actions, i, a);
+    const double weight = batch.window_first_weights[i];
+    // The window's first action drove K - l of the K steps: weight = (K - l) / K.
+    const int first_steps = static_cast<int>(std::lround(weight * k));
+    std::vector<double> average(a), random(a);
+    for (int d = 0; d < a; ++d) {
+      average[d] = weight * first_action[d] + (1.0 - weight) * second_action[d];
+      random[d] = spec.action_low[d] + unit(generator) * (spec.action_high[d] - spec.action_low[d]);
+    }
+
+    for (std::size_t c = 0; c < names.size(); ++c) {
+      const std::string& name = names[c];
+      ActionSequence sequence;
+      if (name == "recorded") {
+        sequence = held(first_action, first_steps);
+        sequence.insert(sequence.end(), k - first_steps, second_action);
+      } else if (name == "idm") {
+        sequence = held(row_of(batch.actions, i, a), k);
+      } else if (name == "average") {
+        sequence = held(average, k);
+      } else if (name == "hold") {
+        sequence = held(first_action, k);
+      } else {
+        sequence = held(random, k);
+      }
+      env.restore_physics(start);
+      for (const std::vector<double>& action : sequence) env.step_physics(action);
+      env.physics().flat_state(reached);
+      std::vector<double>& difference = differences[c][i];
+      difference.resize(coordinates);
+      for (int d = 0; d < coordinates; ++d) difference[d] = reached[first + d] - targets[i][d];
+
+      if (i < rendered) {
+        env.render_into(frame.data());
+        // The stored o_{u+K} is next_obs's newest frame.
+        const std::uint8_t* stored = batch.next_obs_pixels.data() +
+                                     static_cast<std::size_t>(i) * batch.channels * batch.height * batch.width +
+                                     (replay.frame_stack - 1) * frame_bytes;
+        std::uint64_t absolute = 0;
+        for (std::size_t b = 0; b < frame_bytes; ++b) absolute += std::abs(int(frame[b]) - int(stored[b]));
+        pixel_totals[c] += static_cast<double>(absolute) / (255.0 * static_cast<double>(frame_bytes));
+      }
+    }
+  }
+
+  std::vector<double> scale(coordinates, 0.0);
+  for (int d = 0; d < coordinates; ++d) {
+    double mean = 0.0;
+    for (int i = 0; i < n; ++i) mean += targets[i][d];
+    mean /= n;
+    double variance = 0.0;
+    for (int i = 0; i < n; ++i) variance += (targets[i][d] - mean) * (targets[i][d] - mean);
+    scale[d] = std::max(std::sqrt(variance / n), kMinimumScale);
+  }
+
+  ProbeResult result;
+  result.samples = n;
+  result.pixel_samples = rendered;
+  result.action_repeat = k;
+  result.env_steps = store.env_steps_added();
+  for (std::size_t c = 0; c < names.size(); ++c) {
+    double total = 0.0;
+    for (int i = 0; i < n; ++i) {
+      double squared = 0.0;
+      for (int d = 0; d < coordinates; ++d) {
+        const double normalised = differences[c][i][d] / scale[d];
+        squared += normalised * normalised;
+      }
+      total += std::sqrt(squared / coordinates);
+    }
+    CandidateError error;
+    error.state_error = total / n;
+    if (rendered > 0) error.pixel_error = pixel_totals[c] / rendered;
+    result.candidates[names[c]] = error;
+  }
+  return result;
+}
+
+nlohmann::json probe_json(const ProbeResult& result) {
+  nlohmann::json json;
+  json["samples"] = result.samples;
+  json["pixel_samples"] = result.pixel_samples;
+  json["action_repeat"] = result.action_repeat;
+  json["env_steps"] = result.env_steps;
+  nlohmann::json candidates = nlohmann::json::object();
+  for (const std::string& name : probe_candidate_names()) {
+    const auto found = result.candidates.find(name);
+    if (found == result.candidates.end()) {
+      candidates[name] = nullptr;
+      continue;
+    }
+    nlohmann::json entry;
+    entry["state_error"] = found->second.state_error;
+    entry["pixel_error"] = found->second.pixel_error ? nlohmann::json(*found->second.pixel_error) : nlohmann::json();
+    candidates[name] = entry;
+  }
+  json["candidates"] = candidates;
+  return json;
+}
+
+}  // namespace skipframe

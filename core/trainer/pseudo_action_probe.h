@@ -1,0 +1,72 @@
+#pragma once
+// PseudoActionProbe: how well a candidate action explains a skipped-frame transition, measured on
+// the simulator instead of through returns.
+//
+// For a D2 transition s_u -> s_{u+K} (u = t + l inside the window [t, t + K]) the env really
+// applied a_t for K - l control steps and then a_{t+K} for l. The probe restores the physics
+// state stored with o_u, applies one candidate action K times with the task's own step sequence
+// (DmcEnv::step_physics) and compares the state it reaches with the one stored with o_{u+K}:
+//
+//   recorded  the real sequence (a_t x (K - l), a_{t+K} x l): the zero-error check
+//   idm       the agent's inverse dynamics pseudo-action (agents that carry an IDM only)
+//   average   the window average ((K - l) a_t + l a_{t+K}) / K of prior work
+//   hold      a_t, the action being applied at u
+//   random    uniform in the action bounds
+//
+// state_error: per sample, the root mean square over the qpos and qvel coordinates of
+// (reached - recorded) / scale, each coordinate's scale being the standard deviation of the
+// recorded end states over the probed samples (so every coordinate counts alike, whatever its
+// units); averaged over samples. pixel_error (pixel runs, the first pixel_samples samples): the
+// mean absolute difference, in [0, 1], between the rendered reached state and the stored frame
+// o_{u+K}. The probe draws from its own generator: it never changes what training samples.
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "agents/agent.h"
+#include "buffers/replay_store.h"
+#include "envs/dmc_env.h"
+
+namespace skipframe {
+
+struct ProbeOptions {
+  int samples = 256;        // D2 transitions, drawn uniformly with replacement
+  int pixel_samples = 32;   // of those (the first ones), how many are rendered for pixel_error
+  std::uint64_t seed = 0;   // the probe's own generator
+};
+
+struct CandidateError {
+  double state_error = 0.0;
+  std::optional<double> pixel_error;  // absent when nothing was rendered
+};
+
+struct ProbeResult {
+  int samples = 0;
+  int pixel_samples = 0;
+  int action_repeat = 0;
+  std::int64_t env_steps = 0;  // env steps the store had taken in when probed
+  // "recorded", "average", "hold", "random", and "idm" when the agent carries an IDM.
+  std::map<std::string, CandidateError> candidates;
+};
+
+// The candidate names, in the order tables list them.
+const std::vector<std::string>& probe_candidate_names();
+
+// Why `store` cannot be probed (no D2, no physics states, D2 empty), or an empty string.
+std::string probe_unavailable_reason(const ReplayStore& store);
+
+// Probes `store` on `env` (an env of the store's task, with the run's render settings: it is
+// stepped and rendered, and needs reset() before it is used as an env again). `agent` supplies the
+// IDM pseudo-actions when it carries an IDM. UsageError when probe_unavailable_reason() is not
+// empty or samples < 1.
+ProbeResult probe_pseudo_actions(ReplayStore& store, DmcEnv& env, Agent& agent, const ProbeOptions& options);
+
+// {"samples": N, "pixel_samples": P, "action_repeat": K, "env_steps": E, "candidates": {"recorded":
+// {"state_error": x, "pixel_error": y or null}, ..., "idm": {...} or null}}
+nlohmann::json probe_json(const ProbeResult& result);
+
+}  // namespace skipframe

@@ -1,0 +1,82 @@
+// `skipframe probe --run DIR`, run as a user runs it, on short state runs: the JSON table, the
+// IDM candidate only where the agent has one, and a clear refusal for runs it cannot probe.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "program_runner.h"
+
+namespace skipframe {
+namespace {
+
+using testing::fresh_temp_dir;
+using testing::run_skipframe;
+
+// A short state run of cartpole-swingup with small networks; its final checkpoint is probed.
+std::string train_short_run(const std::string& name, const std::string& method, const std::string& extra = "") {
+  const std::string dir = fresh_temp_dir("probe_" + name) + "/run";
+  const auto result = run_skipframe("train --task cartpole-swingup --method " + method +
+                                    " --obs states --seed 2 --env-steps 600 --out " + dir +
+                                    " --set run.eval_every=600 --set run.eval_episodes=1 --set train.seed_agent_steps=16"
+                                    " --set train.batch_size=8 --set agent.hidden_dim=32 --set agent.idm_hidden_dim=32 " +
+                                    extra);
+  EXPECT_EQ(result.exit_status, 0) << result.err;
+  return dir;
+}
+
+TEST(ProbeCommand, SacIdmRunGivesEveryCandidate) {
+  const std::string dir = train_short_run("sac_idm", "sac_idm");
+  const auto result = run_skipframe("probe --run " + dir + " --samples 64 --json");
+  ASSERT_EQ(result.exit_status, 0) << result.err;
+  const auto report = nlohmann::json::parse(result.out);
+  EXPECT_EQ(report["samples"], 64);
+  EXPECT_EQ(report["method"], "sac_idm");
+  EXPECT_EQ(report["env_steps"], 600);
+  const auto& candidates = report["candidates"];
+  for (const char* name : {"recorded", "idm", "average", "hold", "random"}) {
+    ASSERT_TRUE(candidates.contains(name)) << name;
+    ASSERT_TRUE(candidates[name].is_object()) << name;
+    EXPECT_TRUE(candidates[name]["pixel_error"].is_null()) << name;  // a state run renders nothing
+  }
+  EXPECT_LT(candidates["recorded"]["state_error"].get<double>(), 1e-5);
+  EXPECT_GT(candidates["idm"]["state_error"].get<double>(), 0.0);
+  EXPECT_GT(candidates["random"]["state_error"].get<double>(), candidates["recorded"]["state_error"].get<double>());
+
+  // The plain table names every candidate.
+  const auto table = run_skipframe("probe --run " + dir + " --samples 16");
+  ASSERT_EQ(table.exit_status, 0) << table.err;
+  for (const char* name : {"recorded", "idm", "average", "hold", "random"}) {
+    EXPECT_NE(table.out.find(name), std::string::npos) << name;
+  }
+}
+
+TEST(ProbeCommand, SacRunNeedsItsSkippedFramesStored) {
+  const std::string plain = train_short_run("sac", "sac");
+  const auto refused = run_skipframe("probe --run " + plain + " --json");
+  EXPECT_EQ(refused.exit_status, 2);
+  EXPECT_NE(refused.err.find("buffer.skipped_frames = store"), std::string::npos) << refused.err;
+
+  const std::string stored = train_short_run("sac_stored", "sac", "--set buffer.skipped_frames=store");
+  const auto result = run_skipframe("probe --run " + stored + " --samples 32 --json");
+  ASSERT_EQ(result.exit_status, 0) << result.err;
+  const auto report = nlohmann::json::parse(result.out);
+  EXPECT_TRUE(report["candidates"]["idm"].is_null());  // plain SAC carries no IDM
+  EXPECT_TRUE(report["candidates"]["average"].is_object());
+}
+
+TEST(ProbeCommand, BadInputIsRefusedNamingIt) {
+  const auto missing = run_skipframe("probe --run /nonexistent/run");
+  EXPECT_EQ(missing.exit_status, 2);
+  EXPECT_NE(missing.err.find("/nonexistent/run"), std::string::npos);
+  const std::string empty = fresh_temp_dir("probe_empty");
+  const auto no_checkpoint = run_skipframe("probe --run " + empty);
+  EXPECT_EQ(no_checkpoint.exit_status, 2);
+  EXPECT_NE(no_checkpoint.err.find("no checkpoint"), std::string::npos) << no_checkpoint.err;
+  const std::string dir = train_short_run("bad_samples", "sac_avg");
+  const auto bad = run_skipframe("probe --run " + dir + " --samples 0");
+  EXPECT_EQ(bad.exit_status, 2);
+  EXPECT_NE(bad.err.find("--samples"), std::string::npos) << bad.err;
+}
+
+}  // namespace
+}  // namespace skipframe

@@ -1,0 +1,218 @@
+// The pseudo-action probe: the recorded action sequence reproduces the stored end state, a held
+// constant action reproduces its own rollout exactly, a random action misses by more than the
+// window average, and the trainer logs the probe at its evaluations.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "buffers/replay_store.h"
+#include "core/trainer/pseudo_action_probe.h"
+#include "core/random_state.h"
+#include "envs/action_repeat.h"
+#include "envs/dmc_env.h"
+#include "envs/random_actions.h"
+#include "experiments/training_run.h"
+#include "tests/training/run_fixtures.h"
+
+namespace skipframe {
+namespace {
+
+using testing::fresh_run_dir;
+using testing::read_csv;
+
+// An agent without a model: the probe then compares the model-free candidates only.
+class ModelFreeAgent : public Agent {
+ public:
+  std::vector<double> act(const Observation&, ActMode) override { return {}; }
+  Metrics update(const TransitionBatch&, std::int64_t) override { return {}; }
+  Metrics update_critic(const TransitionBatch&) override { return {}; }
+  void save(const std::string&) const override {}
+  void load(const std::string&) override {}
+};
+
+ReplayOptions probe_store_options(const EnvSpec& spec, int k) {
+  ReplayOptions options = replay_options_for(spec, k);
+  options.frame_stack = spec.observation_kind == ObservationKind::Pixels ? 3 : 1;
+  options.physics_state_dim = spec.physics_state_dim;
+  options.d1_capacity = 10000;
+  options.d2_capacity = 10000;
+  return options;
+}
+
+// Fills `store` with `episodes` episodes of `env`, choosing each agent step's action with `policy`.
+template <typename Policy>
+void fill(ReplayStore& store, DmcEnv& env, int k, int episodes, Policy policy) {
+  ActionRepeat repeat(env, k);
+  for (int e = 0; e < episodes; ++e) {
+    store.begin_episode(e == 0 ? repeat.reset(7) : repeat.reset());
+    AgentStep step;
+    do {
+      step = repeat.step(policy());
+      store.add_agent_step(step);
+    } while (!step.last);
+  }
+}
+
+TEST(PseudoActionProbe, ConstantActionReproducesItsOwnRolloutExactly) {
+  auto env = make_env("cheetah-run", EnvOptions{});
+  env->reset(3);
+  const std::vector<double> constant = {0.25, -0.5, 0.75, -1.0, 0.0, 0.5};
+  for (int i = 0; i < 20; ++i) env->step(constant);  // somewhere inside an episode
+  const std::vector<double> start = env->step(constant).physics;
+  std::vector<double> recorded;
+  for (int i = 0; i < 4; ++i) recorded = env->step(constant).physics;
+
+  env->restore_physics(start);
+  for (int i = 0; i < 4; ++i) env->step_physics(constant);
+  std::vector<double> replayed;
+  env->physics().flat_state(replayed);
+  ASSERT_EQ(replayed.size(), recorded.size());
+  for (std::size_t d = 0; d < recorded.size(); ++d) EXPECT_EQ(replayed[d], recorded[d]) << "coordinate " << d;
+}
+
+TEST(PseudoActionProbe, HeldActionsGiveZeroErrorForRecordedHoldAndAverage) {
+  auto env = make_env("cartpole-swingup", EnvOptions{});
+  const int k = 4;
+  ReplayStore store(probe_store_options(env->spec(), k));
+  // One constant per episode, exactly representable in float32 (the store keeps float32 actions):
+  // every window's two actions are equal, so the recorded sequence, the held action and the
+  // window average are all the same action.
+  std::vector<double> constants = {0.5, -0.25};
+  std::size_t episode = 0;
+  int steps_in_episode = 0;
+  const int agent_steps_per_episode = (env->spec().episode_steps + k - 1) / k;
+  fill(store, *env, k, 2, [&] {
+    if (steps_in_episode == agent_steps_per_episode) {
+      steps_in_episode = 0;
+      ++episode;
+    }
+    ++steps_in_episode;
+    return std::vector<double>{constants[episode]};
+  });
+  ModelFreeAgent agent;
+  ProbeOptions options;
+  options.samples = 200;
+  const ProbeResult result = probe_pseudo_actions(store, *env, agent, options);
+  EXPECT_EQ(result.samples, 200);
+  EXPECT_EQ(result.action_repeat, k);
+  EXPECT_EQ(result.candidates.count("idm"), 0u);
+  EXPECT_EQ(result.candidates.at("recorded").state_error, 0.0);
+  EXPECT_EQ(result.candidates.at("hold").state_error, 0.0);
+  EXPECT_LT(result.candidates.at("average").state_error, 1e-9);  // w a + (1 - w) a rounds
+  EXPECT_GT(result.candidates.at("random").state_error, 1e-3);
+  EXPECT_FALSE(result.candidates.at("recorded").pixel_error.has_value());  // a state run renders nothing
+}
+
+TEST(PseudoActionProbe, RecordedIsZeroAndRandomMissesByMoreThanTheAverage) {
+  auto env = make_env("cartpole-swingup", EnvOptions{});
+  const int k = 8;
+  ReplayStore store(probe_store_options(env->spec(), k));
+  // Smoothly varying actions (a slow random walk), as a trained policy's are: the window average
+  // is then a good guess, and a random action is not.
+  std::mt19937_64 generator(11);
+  std::normal_distribution<double> step_size(0.0, 0.2);
+  double action = 0.0;
+  fill(store, *env, k, 2, [&] {
+    action = std::clamp(action + step_size(generator), -1.0, 1.0);
+    return std::vector<double>{action};
+  });
+  ModelFreeAgent agent;
+  ProbeOptions options;
+  options.samples = 300;
+  options.seed = 5;
+  const ProbeResult result = probe_pseudo_actions(store, *env, agent, options);
+  // The stored actions are float32 copies of the double actions applied: round-off only.
+  EXPECT_LT(result.candidates.at("recorded").state_error, 1e-5);
+  const double average = result.candidates.at("average").state_error;
+  const double hold = result.candidates.at("hold").state_error;
+  const double random = result.candidates.at("random").state_error;
+  EXPECT_GT(average, 1e-6);
+  EXPECT_GT(random, 2.0 * average);
+  EXPECT_GT(random, hold);
+
+  // The same seed draws the same samples: the probe is a pure function of the store and seed.
+  const ProbeResult again = probe_pseudo_actions(store, *env, agent, options);
+  EXPECT_EQ(again.candidates.at("random").state_error, random);
+}
+
+TEST(PseudoActionProbe, PixelErrorIsZeroForTheRecordedSequence) {
+  EnvOptions env_options;
+  env_options.observation_kind = ObservationKind::Pixels;
+  env_options.image_height = env_options.image_width = 32;
+  auto env = make_env("cartpole-swingup", env_options);
+  const int k = 8;
+  ReplayStore store(probe_store_options(env->spec(), k));
+  RandomState random(4);
+  int steps = 0;
+  ActionRepeat repeat(*env, k);
+  store.begin_episode(repeat.reset(2));
+  for (; steps < 20; ++steps) store.add_agent_step(repeat.step(uniform_random_action(env->spec(), random)));
+  ModelFreeAgent agent;
+  ProbeOptions options;
+  options.samples = 16;
+  options.pixel_samples = 8;
+  const ProbeResult result = probe_pseudo_actions(store, *env, agent, options);
+  EXPECT_EQ(result.pixel_samples, 8);
+  ASSERT_TRUE(result.candidates.at("recorded").pixel_error.has_value());
+  EXPECT_LT(*result.candidates.at("recorded").pixel_error, 1e-3);
+  EXPECT_GT(*result.candidates.at("random").pixel_error, *result.candidates.at("recorded").pixel_error);
+}
+
+TEST(PseudoActionProbe, StoresWithoutSkippedFramesOrPhysicsAreRefusedWithTheReason) {
+  auto env = make_env("cartpole-swingup", EnvOptions{});
+  ReplayOptions decisions = probe_store_options(env->spec(), 4);
+  decisions.store_skipped_frames = false;
+  ReplayStore decision_store(decisions);
+  EXPECT_NE(probe_unavailable_reason(decision_store).find("decision frames only"), std::string::npos);
+  ReplayOptions no_physics = probe_store_options(env->spec(), 4);
+  no_physics.physics_state_dim = 0;
+  ReplayStore physics_free(no_physics);
+  EXPECT_NE(probe_unavailable_reason(physics_free).find("buffer.physics"), std::string::npos);
+  ReplayStore empty(probe_store_options(env->spec(), 4));
+  EXPECT_NE(probe_unavailable_reason(empty).find("no transitions"), std::string::npos);
+  ModelFreeAgent agent;
+  EXPECT_THROW(probe_pseudo_actions(empty, *env, agent, ProbeOptions{}), UsageError);
+}
+
+TEST(PseudoActionProbe, TrainerLogsTheProbeAtEachEvaluation) {
+  Config config;
+  config.set_string("run.task", "cartpole-swingup");
+  config.set_string("run.method", "sac_idm");
+  config.set_string("run.obs", "states");
+  config.set_int("run.env_steps", 800);
+  config.set_int("run.eval_every", 400);
+  config.set_int("run.eval_episodes", 1);
+  config.set_int("run.log_every", 200);
+  config.set_int("run.probe_samples", 64);
+  config.set_int("train.seed_agent_steps", 16);
+  config.set_int("train.batch_size", 8);
+  config.set_int("agent.hidden_dim", 32);
+  config.set_int("agent.idm_hidden_dim", 32);
+  const auto dir = fresh_run_dir("probe_logged");
+  execute_run(prepare_run(config), dir);
+  const auto train = read_csv(dir / "train.csv");
+  const auto& header = train[0];
+  const auto column = [&header](const std::string& name) {
+    const auto found = std::find(header.begin(), header.end(), name);
+    EXPECT_NE(found, header.end()) << name;
+    return static_cast<std::size_t>(found - header.begin());
+  };
+  int probed_rows = 0;
+  for (std::size_t row = 1; row < train.size(); ++row) {
+    const std::string& step = train[row][column("env_step")];
+    const bool eval_row = step == "400" || step == "800";
+    EXPECT_EQ(train[row][column("probe_env_step")] != "nan", eval_row) << "env step " << step;
+    if (!eval_row) continue;
+    ++probed_rows;
+    EXPECT_EQ(train[row][column("probe_env_step")], step);
+    EXPECT_LT(std::stod(train[row][column("probe_recorded_state_error")]), 1e-5);
+    EXPECT_GT(std::stod(train[row][column("probe_idm_state_error")]), 0.0);
+    EXPECT_GT(std::stod(train[row][column("probe_random_state_error")]), 0.0);
+    EXPECT_EQ(train[row][column("probe_random_pixel_error")], "nan");  // states: nothing rendered
+  }
+  EXPECT_EQ(probed_rows, 2);
+}
+
+}  // namespace
+}  // namespace skipframe
