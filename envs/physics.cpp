@@ -108,8 +108,9 @@ void Physics::set_flat_state(const double* flat) {
   std::copy(flat, flat + model_->na, data_->act);
   flat += model_->na;
   std::copy(flat, flat + model_->nv, data_->qacc_warmstart);
-  // What the previous step's closing mj_step1 computed, so that the next step() starts as it did.
-  mj_forward(model_, data_);
+  // Exactly what the previous step's closing mj_step1 computed, so that the next step() starts as
+  // it did: mj_forward would also run the constraint solver, whose leftovers a later solve reuses.
+  mj_step1(model_, data_);
 }
 
 int Physics::id(mjtObj type, const std::string& name) const {

@@ -46,7 +46,8 @@ class Physics {
   // restoring it and stepping gives bit for bit the steps that followed the saved one.
   int flat_state_size() const { return 1 + model_->nq + 2 * model_->nv + model_->na; }
   void flat_state(std::vector<double>& out) const;
-  // Restores a flat state (flat_state_size() values) and recomputes derived quantities.
+  // Restores a flat state (flat_state_size() values) and recomputes the position and velocity
+  // stages (mj_step1), as step() leaves them.
   void set_flat_state(const double* flat);
   // Restores a state saved by state() and recomputes derived quantities (mj_forward).
   void set_state(const PhysicsState& state);

@@ -1,6 +1,7 @@
 // `skipframe report DIR... [--at 100000,500000] [--markdown] [--reference CSV ...] [--cost]`: a table
 // of eval return at given env steps, mean ± std over seeds, one row per task and method; with
-// --cost, the runs' wall time per 1e5 training iterations instead (Table 1, cost_report.h).
+// --cost, the runs' wall time per 1e5 training iterations instead (Table 1, cost_report.h); with
+// --probe, the pseudo-action probe's errors at those steps (probe_report.h).
 #include <fmt/format.h>
 
 #include "core/env_step_text.h"
@@ -8,6 +9,7 @@
 #include "core/run_results.h"
 #include "experiments/commands.h"
 #include "experiments/cost_report.h"
+#include "experiments/probe_report.h"
 #include "experiments/report_table.h"
 
 namespace skipframe {
@@ -19,6 +21,7 @@ struct ReportArgs {
   bool markdown = false;
   std::vector<std::string> references;
   bool cost = false;
+  bool probe = false;
 };
 
 void run_report(const ReportArgs& args) {
@@ -28,6 +31,10 @@ void run_report(const ReportArgs& args) {
   }
   const std::vector<std::int64_t> steps = parse_env_step_list(args.at, "--at");
   const std::vector<CurveGroup> runs = group_runs(load_runs({args.paths.begin(), args.paths.end()}));
+  if (args.probe) {
+    fmt::print("{}", probe_report_table(runs, steps, args.markdown));
+    return;
+  }
   const std::vector<CurveGroup> references = load_reference_files(reference_paths(args.references));
   fmt::print("{}", report_table(runs, references, steps, args.markdown));
 }
@@ -47,6 +54,8 @@ void add_report_command(CLI::App& app) {
       ->allow_extra_args(false);
   command->add_flag("--cost", args->cost,
                     "Print the runs' wall time per 1e5 training iterations (the table1 preset's table) instead");
+  command->add_flag("--probe", args->probe,
+                    "Print the pseudo-action probe's errors logged in train.csv (run.probe_samples) instead");
   command->callback([args] { run_report(*args); });
 }
 

@@ -1,0 +1,114 @@
+#include "experiments/probe_report.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+#include "core/csv_table.h"
+#include "core/env_step_text.h"
+#include "core/text_table.h"
+#include "core/trainer/pseudo_action_probe.h"
+
+namespace skipframe {
+namespace {
+
+// One seed's probes: env step -> column -> value (NaN where not measured).
+using ProbeRows = std::map<std::int64_t, std::map<std::string, double>>;
+
+ProbeRows read_probes(const std::filesystem::path& run_directory) {
+  ProbeRows rows;
+  const std::filesystem::path path = run_directory / "train.csv";
+  if (!std::filesystem::exists(path)) return rows;
+  CsvTable table = CsvTable::read(path);
+  if (table.last_row_unterminated()) table.drop_last_row();  // a run still writing it
+  const std::optional<std::size_t> step_column = table.find_column("probe_env_step");
+  if (!step_column) return rows;
+  for (std::size_t row = 0; row < table.row_count(); ++row) {
+    const std::string& step_text = table.text(row, *step_column);
+    if (step_text == "nan") continue;
+    std::map<std::string, double>& values = rows[static_cast<std::int64_t>(table.number(row, *step_column))];
+    for (std::size_t column = 0; column < table.header().size(); ++column) {
+      const std::string& name = table.header()[column];
+      if (name.rfind("probe_", 0) != 0 || column == *step_column) continue;
+      const std::string& text = table.text(row, column);
+      values[name] = text == "nan" ? std::nan("") : table.number(row, column);
+    }
+  }
+  return rows;
+}
+
+std::string format_cell(const std::vector<double>& values, int seeds) {
+  if (values.empty()) return "-";
+  double mean = 0.0;
+  for (double value : values) mean += value;
+  mean /= static_cast<double>(values.size());
+  double variance = 0.0;
+  for (double value : values) variance += (value - mean) * (value - mean);
+  const double std = std::sqrt(variance / static_cast<double>(values.size()));
+  const std::string count = static_cast<int>(values.size()) == seeds ? fmt::format("{}", seeds)
+                                                                     : fmt::format("{}/{}", values.size(), seeds);
+  return fmt::format("{:.3g} ± {:.2g} ({})", mean, std, count);
+}
+
+}  // namespace
+
+std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::vector<std::int64_t>& steps,
+                               bool markdown) {
+  // Which error kinds any run measured: pixel columns only when some pixel run rendered.
+  std::vector<std::vector<ProbeRows>> probes(runs.size());
+  bool any_pixels = false;
+  for (std::size_t g = 0; g < runs.size(); ++g) {
+    for (const SeedCurve& seed : runs[g].seeds) {
+      probes[g].push_back(read_probes(seed.source));
+      for (const auto& [step, values] : probes[g].back()) {
+        for (const auto& [name, value] : values) {
+          if (name.find("pixel_error") != std::string::npos && !std::isnan(value)) any_pixels = true;
+        }
+      }
+    }
+  }
+  std::vector<std::string> kinds = {"state_error"};
+  if (any_pixels) kinds.push_back("pixel_error");
+
+  std::vector<std::string> header = {"task", "method", "env step"};
+  for (const std::string& kind : kinds) {
+    for (const std::string& candidate : probe_candidate_names()) {
+      header.push_back(kinds.size() > 1 ? fmt::format("{} ({})", candidate, kind == "state_error" ? "state" : "pixel")
+                                        : candidate);
+    }
+  }
+  std::vector<ColumnAlign> align(3, ColumnAlign::Left);
+  align.resize(header.size(), ColumnAlign::Right);
+
+  std::vector<std::vector<std::string>> rows;
+  for (std::size_t g = 0; g < runs.size(); ++g) {
+    const int seeds = static_cast<int>(runs[g].seeds.size());
+    for (std::int64_t step : steps) {
+      std::vector<std::string> row = {runs[g].task, runs[g].label, format_env_step(step)};
+      for (const std::string& kind : kinds) {
+        for (const std::string& candidate : probe_candidate_names()) {
+          const std::string column = fmt::format("probe_{}_{}", candidate, kind);
+          std::vector<double> values;
+          for (const ProbeRows& seed : probes[g]) {
+            auto at = seed.upper_bound(step);  // the last probe at or before the step
+            if (at == seed.begin()) continue;
+            --at;
+            const auto found = at->second.find(column);
+            if (found != at->second.end() && !std::isnan(found->second)) values.push_back(found->second);
+          }
+          row.push_back(format_cell(values, seeds));
+        }
+      }
+      rows.push_back(row);
+    }
+  }
+  return format_table(header, rows, align, markdown ? TableStyle::Markdown : TableStyle::Plain) +
+         "\nPseudo-action probe (docs/architecture.md): normalised state error reached by replaying skipped-frame "
+         "transitions with each candidate action, mean ± population std over seeds (seeds counted), each seed's last "
+         "probe at or before the step. recorded is the zero-error check; - where not measured (idm: agents without "
+         "an IDM).\n";
+}
+
+}  // namespace skipframe

@@ -1,0 +1,18 @@
+#pragma once
+// The probe table of `skipframe report --probe`: the pseudo-action probe's state error (and pixel
+// error, for pixel runs) that the trainer logged at its evaluations (train.csv's probe_* columns),
+// at given env steps, mean ± std over seeds, one row per task, method and step.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/run_results.h"
+
+namespace skipframe {
+
+// Each seed contributes its last probe at or before the step (the rule of the return tables).
+// Runs without probes (no probe columns, or none measured yet) show "-".
+std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::vector<std::int64_t>& steps,
+                               bool markdown);
+
+}  // namespace skipframe
