@@ -29,6 +29,15 @@ class FifoRing {
     if (capacity > slots_.size()) regrow(capacity);
   }
 
+  // Records of `size` consecutive elements (an action's values, a physics state), pushed and
+  // popped whole: the capacity is kept a multiple of `size`, so no record ever wraps around the
+  // end of the array and &at_id(first) addresses all of it. Set before the first push.
+  void set_record_size(std::size_t size) {
+    if (size == 0 || !slots_.empty()) throw std::logic_error("FifoRing::set_record_size: set it once, before pushing");
+    record_size_ = size;
+  }
+  std::size_t record_size() const { return record_size_; }
+
   void push_back(T value) {
     if (size_ == slots_.size()) regrow(slots_.empty() ? 64 : 2 * slots_.size());
     slots_[wrap(head_ + size_)] = std::move(value);
@@ -73,6 +82,7 @@ class FifoRing {
   std::size_t wrap(std::size_t index) const { return index >= slots_.size() ? index - slots_.size() : index; }
 
   void regrow(std::size_t capacity) {
+    capacity = (capacity + record_size_ - 1) / record_size_ * record_size_;
     std::vector<T> grown(capacity);
     for (std::size_t i = 0; i < size_; ++i) grown[i] = std::move((*this)[i]);
     slots_ = std::move(grown);
@@ -80,6 +90,7 @@ class FifoRing {
   }
 
   std::vector<T> slots_;
+  std::size_t record_size_ = 1;
   std::size_t head_ = 0;
   std::size_t size_ = 0;
   std::int64_t begin_id_ = 0;

@@ -35,6 +35,9 @@ ReplayStore::ReplayStore(const ReplayOptions& options)
   d1_.reserve(static_cast<std::size_t>(options_.d1_capacity));
   d2_.reserve(static_cast<std::size_t>(options_.resolved_d2_capacity()));
   if (options_.observation_kind == ObservationKind::States) state_frame_.resize(options_.frame_bytes());
+  // Fill rows read an action's values, and the probe a physics state, through one pointer.
+  actions_.set_record_size(static_cast<std::size_t>(options_.action_dim));
+  if (options_.physics_state_dim > 0) physics_.set_record_size(static_cast<std::size_t>(options_.physics_state_dim));
 }
 
 // ---- Feeding ----

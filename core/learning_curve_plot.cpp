@@ -286,10 +286,10 @@ void plot_learning_curves(const std::vector<CurveGroup>& runs, const std::vector
                           static_cast<double>(options.panel_height) / height);
     script += fmt::format("set title {} font 'DejaVu Sans,13'\n", quoted(panel.task));
     script += fmt::format("set xrange [0:{}]\n", static_cast<double>(panel.x_max) / 1000.0);
-    // Returns are non-negative on this suite; the top follows the data (not the next tic) plus headroom.
+    // Returns (and probe errors) are non-negative; the top follows the data (not the next tic) plus headroom.
     script += "set yrange [0:*]\nset autoscale yfixmax\nset offsets 0, 0, graph 0.06, 0\n";
     script += bottom ? "set xlabel 'env steps (×1000)'\n" : "unset xlabel\n";
-    script += column == 0 ? "set ylabel 'episode return'\n" : "unset ylabel\n";
+    script += column == 0 ? fmt::format("set ylabel {}\n", quoted(options.y_label)) : "unset ylabel\n";
     std::vector<std::string> elements;
     const auto band = [&](const Series& s, double opacity) {
       elements.push_back(fmt::format(

@@ -17,6 +17,7 @@
 
 #include "core/errors.h"
 #include "core/run_program.h"
+#include "core/text_file.h"
 
 extern char** environ;
 
@@ -27,13 +28,6 @@ namespace {
 std::string ffmpeg_program() {
   const char* program = std::getenv("SKIPFRAME_FFMPEG");
   return program != nullptr && *program != '\0' ? program : "ffmpeg";
-}
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 std::string last_line(const std::string& text) {
@@ -61,7 +55,7 @@ VideoEncoder find_video_encoder() {
   const fs::path listing =
       fs::temp_directory_path() / fmt::format("skipframe_ffmpeg_encoders_{}.txt", ::getpid());
   const ProgramOutcome outcome = run_program({encoder.program, "-hide_banner", "-encoders"}, listing);
-  const std::string text = read_text(listing);
+  const std::string text = read_text_file(listing);
   std::error_code ignored;
   fs::remove(listing, ignored);
   if (!outcome.started || outcome.exit_status != 0) {
@@ -167,7 +161,7 @@ void VideoWriter::finish() {
   pid_ = -1;
   const bool ok = !failed_ && status >= 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
   if (!ok) {
-    const std::string message = last_line(read_text(log_));
+    const std::string message = last_line(read_text_file(log_));
     std::error_code ignored;
     fs::remove(temporary_, ignored);
     usage_error("ffmpeg could not write {}: {}", path_.string(), message.empty() ? "no message" : message);

@@ -3,6 +3,7 @@
 // 1 std over seeds, with peers' published curves overlaid. With --preset, the preset's figure: only
 // the runs of that preset (task, method and variant), one line per method and variant (fig7-9's
 // variants get their own lines), titled with its description, by default into DIR/<preset>.png.
+// With --probe state_error|pixel_error, the pseudo-action probe's trend instead (probe_report.h).
 #include <fmt/format.h>
 
 #include "core/env_step_text.h"
@@ -12,6 +13,7 @@
 #include "core/run_results.h"
 #include "experiments/commands.h"
 #include "experiments/preset.h"
+#include "experiments/probe_report.h"
 
 #include <set>
 #include <tuple>
@@ -27,6 +29,7 @@ struct PlotArgs {
   std::string max_env_steps;
   bool keep_script = false;
   std::string preset;
+  std::string probe;  // empty: returns; state_error | pixel_error: the probe's trend
 };
 
 // The runs of `preset`'s grid: a sweep folder may also hold runs of other presets or by hand.
@@ -61,8 +64,18 @@ void run_plot(const PlotArgs& args) {
     options.max_env_steps = parse_env_step(args.max_env_steps, "--max-env-steps");
     if (options.max_env_steps == 0) usage_error("--max-env-steps 0: the x axis must end after step 0");
   }
-  const std::vector<CurveGroup> runs = group_runs(loaded);
-  const std::vector<CurveGroup> references = load_reference_files(reference_paths(args.references));
+  std::vector<CurveGroup> runs = group_runs(loaded);
+  std::vector<CurveGroup> references = load_reference_files(reference_paths(args.references));
+  if (!args.probe.empty()) {
+    runs = probe_curves(runs, args.probe);
+    if (runs.empty()) {
+      usage_error("--probe {}: none of the {} runs logged a pseudo-action probe with a {} (run.probe_samples; "
+                  "pixel errors come from pixel runs only)",
+                  args.probe, loaded.size(), args.probe);
+    }
+    references.clear();
+    options.y_label = args.probe == "state_error" ? "probe state error" : "probe pixel error";
+  }
   plot_learning_curves(runs, references, options);
   std::size_t seeds = 0;
   for (const CurveGroup& group : runs) seeds += group.seeds.size();
@@ -77,6 +90,10 @@ void add_plot_command(CLI::App& app) {
   command->add_option("paths", args->paths, "Run directories or folders holding runs (searched recursively)")
       ->required();
   command->add_option("--out", args->out, "Output PNG file (required unless --preset)");
+  command->add_option("--probe", args->probe,
+                      "Draw the pseudo-action probe's errors logged in train.csv instead of returns: one panel per "
+                      "task and method, one line per candidate")
+      ->check(CLI::IsMember({"state_error", "pixel_error"}));
   command->add_option("--preset", args->preset,
                       "Draw this preset's figure: its runs only, titled with its description (default --out DIR/<preset>.png)");
   // One file per --reference (repeatable, or comma-separated) so that it never swallows the run paths.

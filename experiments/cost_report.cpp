@@ -12,6 +12,7 @@
 #include "core/csv_table.h"
 #include "core/errors.h"
 #include "core/run_results.h"
+#include "core/text_file.h"
 #include "core/text_table.h"
 
 namespace skipframe {
@@ -19,15 +20,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 RunCostMeasurement measure(const fs::path& dir) {
-  const Config config = Config::parse(read_text(dir / "config.toml"), (dir / "config.toml").string());
+  const Config config = Config::parse(read_text_file(dir / "config.toml"), (dir / "config.toml").string());
   RunCostMeasurement m;
   m.task = config.get_string("run.task");
   m.method = config.get_string("run.method");

@@ -91,7 +91,10 @@ std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::v
         for (const std::string& candidate : probe_candidate_names()) {
           const std::string column = fmt::format("probe_{}_{}", candidate, kind);
           std::vector<double> values;
-          for (const ProbeRows& seed : probes[g]) {
+          for (std::size_t k = 0; k < probes[g].size(); ++k) {
+            // As for returns: a seed that has not trained up to the step yet is left out.
+            if (runs[g].seeds[k].covered_env_steps < step) continue;
+            const ProbeRows& seed = probes[g][k];
             auto at = seed.upper_bound(step);  // the last probe at or before the step
             if (at == seed.begin()) continue;
             --at;
@@ -109,6 +112,38 @@ std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::v
          "transitions with each candidate action, mean ± population std over seeds (seeds counted), each seed's last "
          "probe at or before the step. recorded is the zero-error check; - where not measured (idm: agents without "
          "an IDM).\n";
+}
+
+std::vector<CurveGroup> probe_curves(const std::vector<CurveGroup>& runs, const std::string& kind) {
+  std::vector<CurveGroup> curves;
+  for (const CurveGroup& group : runs) {
+    if (group.reference) continue;
+    std::vector<ProbeRows> seeds;
+    for (const SeedCurve& seed : group.seeds) seeds.push_back(read_probes(seed.source));
+    for (const std::string& candidate : probe_candidate_names()) {
+      if (candidate == "recorded") continue;
+      const std::string column = fmt::format("probe_{}_{}", candidate, kind);
+      CurveGroup curve;
+      curve.task = group.task + " " + group.label;
+      curve.method = candidate;
+      curve.label = candidate;
+      curve.obs = group.obs;
+      curve.action_repeat = group.action_repeat;
+      for (std::size_t k = 0; k < seeds.size(); ++k) {
+        SeedCurve points;
+        points.seed = group.seeds[k].seed;
+        points.source = group.seeds[k].source;
+        points.covered_env_steps = group.seeds[k].covered_env_steps;
+        for (const auto& [step, values] : seeds[k]) {
+          const auto found = values.find(column);
+          if (found != values.end() && !std::isnan(found->second)) points.points.push_back({step, found->second});
+        }
+        if (!points.points.empty()) curve.seeds.push_back(points);
+      }
+      if (!curve.seeds.empty()) curves.push_back(curve);
+    }
+  }
+  return curves;
 }
 
 }  // namespace skipframe

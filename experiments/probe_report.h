@@ -10,9 +10,16 @@
 
 namespace skipframe {
 
-// Each seed contributes its last probe at or before the step (the rule of the return tables).
+// Each seed contributes its last probe at or before the step, once it has trained up to the step
+// (the rule of the return tables).
 // Runs without probes (no probe columns, or none measured yet) show "-".
 std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::vector<std::int64_t>& steps,
                                bool markdown);
+
+// The probe's trend over training as curves for plot_learning_curves: one group per run group
+// and candidate (not "recorded", the zero line), its `task` "<task> <method>" (one panel each),
+// each seed's probes as its points. `kind` is "state_error" or "pixel_error". Empty when no run
+// logged a probe of that kind.
+std::vector<CurveGroup> probe_curves(const std::vector<CurveGroup>& runs, const std::string& kind);
 
 }  // namespace skipframe

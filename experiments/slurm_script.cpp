@@ -12,6 +12,7 @@
 #include "core/atomic_file.h"
 #include "core/errors.h"
 #include "core/run_program.h"
+#include "core/text_file.h"
 
 namespace skipframe {
 
@@ -113,10 +114,7 @@ fs::path write_slurm_job(const SlurmJob& job, const std::vector<SweepRun>& runs,
 std::string submit_slurm_job(const fs::path& script) {
   const fs::path output = script.parent_path() / "sbatch.out";
   const ProgramOutcome outcome = run_program({"sbatch", "--parsable", script.string()}, output);
-  std::ifstream in(output);
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string printed = text.str();
+  std::string printed = read_text_file(output);
   while (!printed.empty() && (printed.back() == '\n' || printed.back() == ' ')) printed.pop_back();
   if (!outcome.started) {
     usage_error("cannot run sbatch ({}); is Slurm installed? --slurm-no-submit writes the job without submitting it",

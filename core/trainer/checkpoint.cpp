@@ -18,6 +18,7 @@
 
 #include "core/atomic_file.h"
 #include "core/errors.h"
+#include "core/text_file.h"
 
 namespace skipframe {
 namespace fs = std::filesystem;
@@ -40,13 +41,6 @@ std::uint64_t mix(std::uint64_t h) {
 }
 
 std::string hex(std::uint64_t value) { return fmt::format("{:016x}", value); }
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 }  // namespace
 
@@ -164,7 +158,7 @@ nlohmann::json read_checkpoint_manifest(const fs::path& checkpoint_dir) {
   }
   nlohmann::json manifest;
   try {
-    manifest = nlohmann::json::parse(read_text(manifest_path));
+    manifest = nlohmann::json::parse(read_text_file(manifest_path));
   } catch (const nlohmann::json::exception&) {
     usage_error("{} is corrupt: its manifest does not parse", checkpoint_dir.string());
   }

@@ -17,6 +17,7 @@
 #include "core/binary_file.h"
 #include "core/csv_log.h"
 #include "core/errors.h"
+#include "core/text_file.h"
 #include "core/trainer/checkpoint.h"
 #include "core/trainer/evaluator.h"
 #include "core/trainer/pseudo_action_probe.h"
@@ -443,10 +444,7 @@ void OffPolicyTrainer::restore() {
 
   // Settings first: a checkpoint of other settings would load into the wrong shapes, or worse, fit.
   if (!options_.config_text.empty()) {
-    std::ifstream in(dir / "config.toml");
-    std::stringstream text;
-    text << in.rdbuf();
-    const Config saved = Config::parse(text.str(), (dir / "config.toml").string());
+    const Config saved = Config::parse(read_text_file(dir / "config.toml"), (dir / "config.toml").string());
     const Config current = Config::parse(options_.config_text, "config.toml");
     if (!(saved == current)) {
       usage_error("cannot resume {}: its config.toml is not the one the checkpoint was written with ({})",

@@ -40,5 +40,28 @@ TEST(FifoRing, PoppedElementsReleaseWhatTheyOwn) {
   EXPECT_EQ(shared.use_count(), 1);
 }
 
+TEST(FifoRing, RecordsNeverWrapAroundTheEndOfTheArray) {
+  // Records of 6 values (cheetah's actions): without record sizing, the default capacities (64,
+  // 128, ...) are not multiples of 6, and once the ring pops, a record can straddle the end.
+  FifoRing<double> ring;
+  ring.set_record_size(6);
+  std::int64_t next_record = 0, oldest_record = 0;
+  for (int round = 0; round < 500; ++round) {
+    for (int r = 0; r < 3; ++r, ++next_record) {
+      for (int j = 0; j < 6; ++j) ring.push_back(static_cast<double>(next_record * 10 + j));
+    }
+    while (next_record - oldest_record > 17) {  // keep at most 17 records: the ring wraps
+      ring.pop_front(6);
+      ++oldest_record;
+    }
+    EXPECT_EQ(ring.capacity() % 6, 0u);
+    if (round == 0) EXPECT_THROW(ring.set_record_size(3), std::logic_error) << "only before the first push";
+    for (std::int64_t record = oldest_record; record < next_record; ++record) {
+      const double* values = &ring.at_id(record * 6);
+      for (int j = 0; j < 6; ++j) ASSERT_EQ(values[j], static_cast<double>(record * 10 + j)) << "record " << record;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace skipframe

@@ -6,7 +6,7 @@
 // Frame (episode, e): its first bytes spell e and the episode, the rest is a background that
 // depends on the episode plus a small object that moves with e (so that reference-frame
 // compression has something to find and something to encode). States: (episode, e, e/4, -e).
-// Reward of env step e: e/2 + episode. Action at decision t: (t, episode). All exact in float32.
+// Physics value i: 1000 episode + e + i/4. Reward of env step e: e/2 + episode. Action at decision t: (t, episode). All exact in float32.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -57,6 +57,9 @@ inline std::vector<double> frame_state(int episode, int step) {
   return {static_cast<double>(episode), static_cast<double>(step), step / 4.0, -static_cast<double>(step)};
 }
 
+// Physics value i kept with frame (episode, e), when the store keeps physics states.
+inline double physics_value(int episode, int step, int i) { return 1000.0 * episode + step + 0.25 * i; }
+
 inline double step_reward(int episode, int step) { return step / 2.0 + episode; }
 
 inline TimeStep make_time_step(const ReplayOptions& options, int episode, int step, bool with_pixels = true) {
@@ -64,6 +67,7 @@ inline TimeStep make_time_step(const ReplayOptions& options, int episode, int st
   time_step.type = step == 0 ? StepType::First : StepType::Mid;
   time_step.reward = step == 0 ? 0.0 : step_reward(episode, step);
   time_step.state = frame_state(episode, step);
+  for (int i = 0; i < options.physics_state_dim; ++i) time_step.physics.push_back(physics_value(episode, step, i));
   if (options.observation_kind == ObservationKind::Pixels && with_pixels) {
     time_step.pixels = frame_pixels(options, episode, step);
   }

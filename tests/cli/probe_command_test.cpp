@@ -4,6 +4,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <filesystem>
+#include <sstream>
+
 #include "program_runner.h"
 
 namespace skipframe {
@@ -41,6 +45,31 @@ TEST(ProbeCommand, SacIdmRunGivesEveryCandidate) {
   EXPECT_LT(candidates["recorded"]["state_error"].get<double>(), 1e-5);
   EXPECT_GT(candidates["idm"]["state_error"].get<double>(), 0.0);
   EXPECT_GT(candidates["random"]["state_error"].get<double>(), candidates["recorded"]["state_error"].get<double>());
+
+  // report --probe: the trainer's probe at its final evaluation (env step 600), one seed; a step
+  // the run has not reached has no value.
+  const auto probes = run_skipframe("report " + dir + " --probe --at 600,700");
+  ASSERT_EQ(probes.exit_status, 0) << probes.err;
+  std::istringstream lines(probes.out);
+  std::string line, at_600, at_700;
+  while (std::getline(lines, line)) {
+    if (line.find("sac_idm") == std::string::npos) continue;
+    if (line.find(" 600 ") != std::string::npos) at_600 = line;
+    if (line.find(" 700 ") != std::string::npos) at_700 = line;
+  }
+  ASSERT_FALSE(at_600.empty()) << probes.out;
+  ASSERT_FALSE(at_700.empty()) << probes.out;
+  EXPECT_EQ(std::count(at_600.begin(), at_600.end(), '('), 5) << at_600;  // every candidate, "(1)" seed
+  EXPECT_EQ(at_700.find('('), std::string::npos) << at_700;
+
+  // plot --probe: the trend as a figure; a state run has no pixel errors to draw.
+  const std::string png = fresh_temp_dir("probe_plot") + "/probe.png";
+  const auto plotted = run_skipframe("plot " + dir + " --probe state_error --out " + png);
+  ASSERT_EQ(plotted.exit_status, 0) << plotted.err;
+  EXPECT_TRUE(std::filesystem::exists(png));
+  const auto no_pixels = run_skipframe("plot " + dir + " --probe pixel_error --out " + png);
+  EXPECT_EQ(no_pixels.exit_status, 2);
+  EXPECT_NE(no_pixels.err.find("pixel_error"), std::string::npos) << no_pixels.err;
 
   // The plain table names every candidate.
   const auto table = run_skipframe("probe --run " + dir + " --samples 16");

@@ -120,17 +120,9 @@ std::vector<std::string> column(const Table& table, const std::string& name) {
 // ---- runs ----
 
 Config state_run() {
-  Config config;
-  config.set_string("run.task", "cartpole-swingup");
-  config.set_string("run.method", "sac_idm");
-  config.set_string("run.obs", "states");
-  config.set_int("run.seed", 2);
-  config.set_int("run.env_steps", 2400);
-  config.set_int("run.eval_every", 600);
-  config.set_int("run.eval_episodes", 1);
+  Config config = testing::state_cartpole_run("sac_idm", 2, 2400, 600);
   config.set_int("run.log_every", 200);
   config.set_int("run.checkpoint_every", 300);  // not a multiple of K = 8: inside episodes
-  config.set_int("run.threads", 1);
   config.set_int("env.action_repeat", 8);
   config.set_int("train.seed_agent_steps", 20);
   config.set_int("train.batch_size", 16);

@@ -10,15 +10,8 @@ namespace skipframe {
 namespace {
 
 Config state_cartpole(const std::string& method) {
-  Config config;
-  config.set_string("run.task", "cartpole-swingup");
-  config.set_string("run.method", method);
-  config.set_string("run.obs", "states");
-  config.set_int("run.seed", 1);
-  config.set_int("run.env_steps", 12000);
-  config.set_int("run.eval_every", 2000);
+  Config config = testing::state_cartpole_run(method, 1, 12000, 2000);
   config.set_int("run.eval_episodes", 3);
-  config.set_int("run.threads", 1);
   config.set_int("train.seed_agent_steps", 250);
   config.set_int("agent.hidden_dim", 256);
   return config;

@@ -176,13 +176,7 @@ TEST(PseudoActionProbe, StoresWithoutSkippedFramesOrPhysicsAreRefusedWithTheReas
 }
 
 TEST(PseudoActionProbe, TrainerLogsTheProbeAtEachEvaluation) {
-  Config config;
-  config.set_string("run.task", "cartpole-swingup");
-  config.set_string("run.method", "sac_idm");
-  config.set_string("run.obs", "states");
-  config.set_int("run.env_steps", 800);
-  config.set_int("run.eval_every", 400);
-  config.set_int("run.eval_episodes", 1);
+  Config config = testing::state_cartpole_run("sac_idm", 1, 800, 400);
   config.set_int("run.log_every", 200);
   config.set_int("run.probe_samples", 64);
   config.set_int("train.seed_agent_steps", 16);
@@ -194,9 +188,9 @@ TEST(PseudoActionProbe, TrainerLogsTheProbeAtEachEvaluation) {
   const auto train = read_csv(dir / "train.csv");
   const auto& header = train[0];
   const auto column = [&header](const std::string& name) {
-    const auto found = std::find(header.begin(), header.end(), name);
-    EXPECT_NE(found, header.end()) << name;
-    return static_cast<std::size_t>(found - header.begin());
+    const std::size_t index = testing::column_index(header, name);
+    EXPECT_LT(index, header.size()) << name;
+    return index;
   };
   int probed_rows = 0;
   for (std::size_t row = 1; row < train.size(); ++row) {

@@ -1,5 +1,6 @@
 #pragma once
 // Small, fast run configurations for the trainer's tests.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -37,6 +38,26 @@ inline std::vector<std::vector<std::string>> read_csv(const std::filesystem::pat
     rows.push_back(cells);
   }
   return rows;
+}
+
+// Index of a CSV header's column; header.size() when it is absent.
+inline std::size_t column_index(const std::vector<std::string>& header, const std::string& name) {
+  return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+}
+
+// A state run of cartpole-swingup on one thread, one eval episode: the base the state-based
+// training tests add their budgets and network sizes to.
+inline Config state_cartpole_run(const std::string& method, int seed, int env_steps, int eval_every) {
+  Config config;
+  config.set_string("run.task", "cartpole-swingup");
+  config.set_string("run.method", method);
+  config.set_string("run.obs", "states");
+  config.set_int("run.seed", seed);
+  config.set_int("run.env_steps", env_steps);
+  config.set_int("run.eval_every", eval_every);
+  config.set_int("run.eval_episodes", 1);
+  config.set_int("run.threads", 1);
+  return config;
 }
 
 // A pixel run of a few hundred env steps with small networks and frames: every code path of the

@@ -44,9 +44,7 @@ TEST_P(EveryMethod, ShortPixelRunWritesValidLogs) {
   const auto train = read_csv(dir / "train.csv");
   ASSERT_EQ(train.size(), 1u + 4u);  // every 100 env steps
   const auto& header = train[0];
-  const auto column = [&header](const std::string& name) {
-    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
-  };
+  const auto column = [&header](const std::string& name) { return testing::column_index(header, name); };
   ASSERT_LT(column("critic_loss"), header.size());
   ASSERT_LT(column("d2_size"), header.size());
   const auto& last = train.back();

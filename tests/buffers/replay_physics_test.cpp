@@ -1,0 +1,109 @@
+// The physics states a replay store keeps with its frames (ReplayOptions::physics_state_dim):
+// each transition finds the states of its o_u and of next_obs's newest frame, they leave with
+// their frames, and they survive save/load.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "buffers/replay_store.h"
+#include "core/errors.h"
+#include "tests/buffers/replay_fixtures.h"
+
+namespace skipframe {
+namespace {
+
+constexpr int kPhysicsDim = 3;
+constexpr int kEpisodeSteps = 37;
+
+ReplayOptions physics_options(int k, bool skipped = true) {
+  ReplayOptions options = testing::pixel_options(k);
+  options.physics_state_dim = kPhysicsDim;
+  options.store_skipped_frames = skipped;
+  options.d1_capacity = 30;
+  options.d2_capacity = 60;
+  return options;
+}
+
+// Every transition's two physics states are those of the env steps its frames come from. The
+// fixture's frames spell their env step and episode in their first bytes.
+void expect_physics_match_frames(ReplayStore& store, ReplayView view) {
+  const std::int64_t size = view == ReplayView::D1 ? store.d1_size() : store.d2_size();
+  ASSERT_GT(size, 0);
+  const int stack = store.options().frame_stack;
+  const std::size_t frame_bytes = store.options().frame_bytes();
+  for (std::int64_t position = 0; position < size; ++position) {
+    TransitionBatch batch;
+    store.gather(view, {position}, batch);
+    const std::uint8_t* obs = batch.obs_pixels.data() + (stack - 1) * frame_bytes;
+    const std::uint8_t* next = batch.next_obs_pixels.data() + (stack - 1) * frame_bytes;
+    const auto [obs_frame, next_frame] = store.newest_frame_ids(view, position);
+    for (const auto& [pixels, frame] : {std::pair{obs, obs_frame}, std::pair{next, next_frame}}) {
+      const int step = pixels[0] | (pixels[1] << 8);
+      const int episode = pixels[2] | (pixels[3] << 8);
+      const double* physics = store.physics_state(frame);
+      ASSERT_NE(physics, nullptr);
+      for (int i = 0; i < kPhysicsDim; ++i) {
+        EXPECT_EQ(physics[i], testing::physics_value(episode, step, i)) << "position " << position;
+      }
+    }
+  }
+}
+
+TEST(ReplayPhysics, EveryTransitionFindsTheStatesOfItsFrames) {
+  for (bool skipped : {true, false}) {
+    SCOPED_TRACE(skipped ? "all frames" : "decision frames only");
+    ReplayStore store(physics_options(4, skipped));
+    // Enough episodes for both rings to wrap: states must leave with their frames.
+    for (int episode = 0; episode < 8; ++episode) testing::feed_episode(store, episode, kEpisodeSteps);
+    expect_physics_match_frames(store, ReplayView::D1);
+    if (skipped) expect_physics_match_frames(store, ReplayView::D2);
+    // Only the frames held keep a state: the store's physics memory is bounded by its frames.
+    const ReplayMemory memory = store.memory();
+    EXPECT_LE(memory.physics_bytes, static_cast<std::int64_t>(2 * 8 * kPhysicsDim) * memory.frames + 64 * 8 * 8);
+  }
+}
+
+TEST(ReplayPhysics, StatesSurviveSaveAndLoad) {
+  const auto path = std::filesystem::temp_directory_path() / "skipframe_replay_physics.bin";
+  const ReplayOptions options = physics_options(4);
+  ReplayStore original(options);
+  for (int episode = 0; episode < 3; ++episode) testing::feed_episode(original, episode, kEpisodeSteps);
+  original.save(path);
+  ReplayStore restored(options);
+  restored.load(path);
+  ASSERT_EQ(restored.d2_size(), original.d2_size());
+  for (std::int64_t position = 0; position < restored.d2_size(); ++position) {
+    const auto ids = restored.newest_frame_ids(ReplayView::D2, position);
+    EXPECT_EQ(ids, original.newest_frame_ids(ReplayView::D2, position));
+    for (std::int64_t frame : {ids.first, ids.second}) {
+      for (int i = 0; i < kPhysicsDim; ++i) {
+        EXPECT_EQ(restored.physics_state(frame)[i], original.physics_state(frame)[i]);
+      }
+    }
+  }
+  // A store without physics states is another layout: refused, naming the option.
+  ReplayOptions without = options;
+  without.physics_state_dim = 0;
+  ReplayStore other(without);
+  try {
+    other.load(path);
+    ADD_FAILURE() << "a store of another layout loaded the file";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("physics_state_dim"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(ReplayPhysics, AFrameWithoutItsStateIsRefused) {
+  const ReplayOptions options = physics_options(4);
+  ReplayStore store(options);
+  TimeStep first = testing::make_time_step(options, 0, 0);
+  first.physics.pop_back();
+  EXPECT_THROW(store.begin_episode(first), std::invalid_argument);
+  ReplayStore without(testing::pixel_options(4));
+  EXPECT_EQ(without.physics_state(0), nullptr);  // keeps none
+  EXPECT_FALSE(without.has_physics());
+}
+
+}  // namespace
+}  // namespace skipframe
