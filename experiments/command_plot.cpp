@@ -77,6 +77,10 @@ void run_plot(const PlotArgs& args) {
     options.y_label = args.probe == "state_error" ? "probe state error" : "probe pixel error";
   }
   plot_learning_curves(runs, references, options);
+  if (!args.probe.empty()) {
+    fmt::print("wrote {} ({} probe curves from {} runs)\n", options.out.string(), runs.size(), loaded.size());
+    return;
+  }
   std::size_t seeds = 0;
   for (const CurveGroup& group : runs) seeds += group.seeds.size();
   fmt::print("wrote {} ({} runs in {} curves)\n", options.out.string(), seeds, runs.size());

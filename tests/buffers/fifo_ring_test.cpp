@@ -55,7 +55,9 @@ TEST(FifoRing, RecordsNeverWrapAroundTheEndOfTheArray) {
       ++oldest_record;
     }
     EXPECT_EQ(ring.capacity() % 6, 0u);
-    if (round == 0) EXPECT_THROW(ring.set_record_size(3), std::logic_error) << "only before the first push";
+    if (round == 0) {
+      EXPECT_THROW(ring.set_record_size(3), std::logic_error) << "only before the first push";
+    }
     for (std::int64_t record = oldest_record; record < next_record; ++record) {
       const double* values = &ring.at_id(record * 6);
       for (int j = 0; j < 6; ++j) ASSERT_EQ(values[j], static_cast<double>(record * 10 + j)) << "record " << record;

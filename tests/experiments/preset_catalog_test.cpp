@@ -37,6 +37,7 @@ TEST(PresetCatalog, EveryPresetExpandsToItsExpectedRunsAndEveryRunPrepares) {
       {"paper-code", 4 * 3 * 5},         // Exp1's four tasks
       {"paper-code-fig7", 3 * 2 * 3 * 5},
       {"smoke", 2 * 7 * 2},              // every method, two tasks, pixels and states, one seed
+      {"states-100k", 6 * 4 * 5},        // fig4's and fig6's methods from states
       {"table1", 3},
   };
   const CostTable costs = load_cost_table(default_cost_table_path());
@@ -73,6 +74,17 @@ TEST(PresetCatalog, PaperTextLearningRatesPerTask) {
   EXPECT_EQ(duplo.prepared.settings.env_steps, 500000);
   EXPECT_EQ(duplo.prepared.settings.batch_size, 128);
   EXPECT_EQ(find_run(runs, "cartpole-swingup__sac__s1").prepared.settings.action_repeat, 8);
+}
+
+TEST(PresetCatalog, StateRunsStoreSkippedFramesForTheProbe) {
+  const std::vector<PlannedRun> runs = plan_runs(load_preset("states-100k").runs, nullptr);
+  const PlannedRun& sac = find_run(runs, "cheetah-run__sac__s1");
+  EXPECT_EQ(sac.prepared.settings.obs, "states");
+  EXPECT_EQ(sac.prepared.settings.env_steps, 100000);
+  EXPECT_EQ(sac.prepared.settings.skipped_frames, "store");  // plain SAC never reads D2: kept for the probe
+  EXPECT_GT(sac.prepared.settings.probe_samples, 0);
+  EXPECT_EQ(sac.prepared.settings.frame_stack, 1);
+  EXPECT_DOUBLE_EQ(agent_double(find_run(runs, "cartpole-swingup__sac_idm_aux__s2"), "critic_lr"), 1e-3);
 }
 
 TEST(PresetCatalog, PaperCodeReadingDiffersWhereTheReferenceCodeDid) {
