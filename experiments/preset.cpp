@@ -137,9 +137,11 @@ std::vector<std::string> preset_names() {
 }
 
 Preset load_preset(const std::string& name_or_path) {
+  // A path only when it names a file: a sweep folder named after its preset (runs/fig4 when run
+  // from runs/) is not a preset file.
   std::filesystem::path file = name_or_path;
-  if (!std::filesystem::exists(file)) file = preset_directory() / (name_or_path + ".toml");
-  if (!std::filesystem::exists(file)) {
+  if (!std::filesystem::is_regular_file(file)) file = preset_directory() / (name_or_path + ".toml");
+  if (!std::filesystem::is_regular_file(file)) {
     std::string known;
     for (const std::string& name : preset_names()) known += (known.empty() ? "" : ", ") + name;
     usage_error("preset '{}' is neither a file nor one of: {}", name_or_path, known);

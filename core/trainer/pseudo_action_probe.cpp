@@ -26,10 +26,60 @@ std::vector<double> row_of(const std::vector<float>& values, int row, int width)
 
 ActionSequence held(const std::vector<double>& action, int k) { return ActionSequence(k, action); }
 
+// Golden-section steps per coordinate and sweeps over the coordinates: the bracket shrinks to
+// 0.618^20 (1e-4) of the action range per coordinate.
+constexpr int kSearchSteps = 20;
+constexpr int kSearchSweeps = 2;
+
+// The constant action with the lowest `cost`, searched from `start` one coordinate at a time
+// (golden section within the bounds); a point replaces the best only when it is better, so the
+// result is never worse than `start`. A local search, not a proof of optimality.
+template <typename Cost>
+std::vector<double> best_constant_action(const std::vector<double>& start, const std::vector<double>& low,
+                                         const std::vector<double>& high, const Cost& cost) {
+  constexpr double kInverseGolden = 0.6180339887498949;
+  std::vector<double> best = start;
+  double best_cost = cost(best);
+  std::vector<double> trial = best;
+  const auto cost_at = [&](std::size_t d, double value) {
+    trial = best;
+    trial[d] = value;
+    const double c = cost(trial);
+    if (c < best_cost) {
+      best_cost = c;
+      best = trial;
+    }
+    return c;
+  };
+  for (int sweep = 0; sweep < kSearchSweeps; ++sweep) {
+    for (std::size_t d = 0; d < best.size(); ++d) {
+      double lo = low[d], hi = high[d];
+      double x1 = hi - kInverseGolden * (hi - lo), x2 = lo + kInverseGolden * (hi - lo);
+      double f1 = cost_at(d, x1), f2 = cost_at(d, x2);
+      for (int step = 0; step < kSearchSteps; ++step) {
+        if (f1 < f2) {
+          hi = x2;
+          x2 = x1;
+          f2 = f1;
+          x1 = hi - kInverseGolden * (hi - lo);
+          f1 = cost_at(d, x1);
+        } else {
+          lo = x1;
+          x1 = x2;
+          f1 = f2;
+          x2 = lo + kInverseGolden * (hi - lo);
+          f2 = cost_at(d, x2);
+        }
+      }
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 const std::vector<std::string>& probe_candidate_names() {
-  static const std::vector<std::string> names = {"recorded", "idm", "average", "hold", "random"};
+  static const std::vector<std::string> names = {"recorded", "idm", "average", "best", "hold", "random"};
   return names;
 }
 
@@ -99,12 +149,40 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, DmcEnv& env, Agent& agent, 
   std::vector<double> reached;
   std::uniform_real_distribution<double> unit(0.0, 1.0);
 
+  // The recorded end states first: their spread scales each coordinate, and the search for the
+  // best constant action minimises the same normalised error the table reports.
   for (int i = 0; i < n; ++i) {
-    const auto [obs_frame, next_frame] = store.newest_frame_ids(ReplayView::D2, positions[i]);
-    const double* start_state = store.physics_state(obs_frame);
-    const double* end_state = store.physics_state(next_frame);
-    start.assign(start_state, start_state + replay.physics_state_dim);
+    const double* end_state = store.physics_state(store.newest_frame_ids(ReplayView::D2, positions[i]).second);
     targets[i].assign(end_state + first, end_state + first + coordinates);
+  }
+  std::vector<double> scale(coordinates, 0.0);
+  for (int d = 0; d < coordinates; ++d) {
+    double mean = 0.0;
+    for (int i = 0; i < n; ++i) mean += targets[i][d];
+    mean /= n;
+    double variance = 0.0;
+    for (int i = 0; i < n; ++i) variance += (targets[i][d] - mean) * (targets[i][d] - mean);
+    scale[d] = std::max(std::sqrt(variance / n), kMinimumScale);
+  }
+
+  for (int i = 0; i < n; ++i) {
+    const double* start_state = store.physics_state(store.newest_frame_ids(ReplayView::D2, positions[i]).first);
+    start.assign(start_state, start_state + replay.physics_state_dim);
+    const auto roll_out = [&](const ActionSequence& sequence) {
+      env.restore_physics(start);
+      for (const std::vector<double>& action : sequence) env.step_physics(action);
+      env.physics().flat_state(reached);
+    };
+    // Sum over coordinates of ((reached - recorded) / scale)^2 for an action held K steps.
+    const auto held_cost = [&](const std::vector<double>& action) {
+      roll_out(held(action, k));
+      double cost = 0.0;
+      for (int d = 0; d < coordinates; ++d) {
+        const double normalised = (reached[first + d] - targets[i][d]) / scale[d];
+        cost += normalised * normalised;
+      }
+      return cost;
+    };
 
     const std::vector<double> first_action = row_of(batch.window_first_actions, i, a);
     const std::vector<double> second_action = row_of(batch.window_second_actions, i, a);
@@ -127,14 +205,14 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, DmcEnv& env, Agent& agent, 
         sequence = held(row_of(batch.actions, i, a), k);
       } else if (name == "average") {
         sequence = held(average, k);
+      } else if (name == "best") {
+        sequence = held(best_constant_action(average, spec.action_low, spec.action_high, held_cost), k);
       } else if (name == "hold") {
         sequence = held(first_action, k);
       } else {
         sequence = held(random, k);
       }
-      env.restore_physics(start);
-      for (const std::vector<double>& action : sequence) env.step_physics(action);
-      env.physics().flat_state(reached);
+      roll_out(sequence);
       std::vector<double>& difference = differences[c][i];
       difference.resize(coordinates);
       for (int d = 0; d < coordinates; ++d) difference[d] = reached[first + d] - targets[i][d];
@@ -150,16 +228,6 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, DmcEnv& env, Agent& agent, 
         pixel_totals[c] += static_cast<double>(absolute) / (255.0 * static_cast<double>(frame_bytes));
       }
     }
-  }
-
-  std::vector<double> scale(coordinates, 0.0);
-  for (int d = 0; d < coordinates; ++d) {
-    double mean = 0.0;
-    for (int i = 0; i < n; ++i) mean += targets[i][d];
-    mean /= n;
-    double variance = 0.0;
-    for (int i = 0; i < n; ++i) variance += (targets[i][d] - mean) * (targets[i][d] - mean);
-    scale[d] = std::max(std::sqrt(variance / n), kMinimumScale);
   }
 
   ProbeResult result;

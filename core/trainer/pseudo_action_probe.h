@@ -10,6 +10,8 @@
 //   recorded  the real sequence (a_t x (K - l), a_{t+K} x l): the zero-error check
 //   idm       the agent's inverse dynamics pseudo-action (agents that carry an IDM only)
 //   average   the window average ((K - l) a_t + l a_{t+K}) / K of prior work
+//   best      the constant action that comes closest, searched per sample from the average
+//             (golden section, one coordinate at a time): how good any one label could be
 //   hold      a_t, the action being applied at u
 //   random    uniform in the action bounds
 //
@@ -49,7 +51,7 @@ struct ProbeResult {
   int pixel_samples = 0;
   int action_repeat = 0;
   std::int64_t env_steps = 0;  // env steps the store had taken in when probed
-  // "recorded", "average", "hold", "random", and "idm" when the agent carries an IDM.
+  // "recorded", "average", "best", "hold", "random", and "idm" when the agent carries an IDM.
   std::map<std::string, CandidateError> candidates;
 };
 

@@ -37,13 +37,15 @@ TEST(ProbeCommand, SacIdmRunGivesEveryCandidate) {
   EXPECT_EQ(report["method"], "sac_idm");
   EXPECT_EQ(report["env_steps"], 600);
   const auto& candidates = report["candidates"];
-  for (const char* name : {"recorded", "idm", "average", "hold", "random"}) {
+  for (const char* name : {"recorded", "idm", "average", "best", "hold", "random"}) {
     ASSERT_TRUE(candidates.contains(name)) << name;
     ASSERT_TRUE(candidates[name].is_object()) << name;
     EXPECT_TRUE(candidates[name]["pixel_error"].is_null()) << name;  // a state run renders nothing
   }
   EXPECT_LT(candidates["recorded"]["state_error"].get<double>(), 1e-5);
   EXPECT_GT(candidates["idm"]["state_error"].get<double>(), 0.0);
+  // The searched constant starts from the average and keeps only improvements.
+  EXPECT_LE(candidates["best"]["state_error"].get<double>(), candidates["average"]["state_error"].get<double>());
   EXPECT_GT(candidates["random"]["state_error"].get<double>(), candidates["recorded"]["state_error"].get<double>());
 
   // report --probe: the trainer's probe at its final evaluation (env step 600), one seed; a step
@@ -59,7 +61,7 @@ TEST(ProbeCommand, SacIdmRunGivesEveryCandidate) {
   }
   ASSERT_FALSE(at_600.empty()) << probes.out;
   ASSERT_FALSE(at_700.empty()) << probes.out;
-  EXPECT_EQ(std::count(at_600.begin(), at_600.end(), '('), 5) << at_600;  // every candidate, "(1)" seed
+  EXPECT_EQ(std::count(at_600.begin(), at_600.end(), '('), 6) << at_600;  // every candidate, "(1)" seed
   EXPECT_EQ(at_700.find('('), std::string::npos) << at_700;
 
   // plot --probe: the trend as a figure; a state run has no pixel errors to draw.
@@ -74,7 +76,7 @@ TEST(ProbeCommand, SacIdmRunGivesEveryCandidate) {
   // The plain table names every candidate.
   const auto table = run_skipframe("probe --run " + dir + " --samples 16");
   ASSERT_EQ(table.exit_status, 0) << table.err;
-  for (const char* name : {"recorded", "idm", "average", "hold", "random"}) {
+  for (const char* name : {"recorded", "idm", "average", "best", "hold", "random"}) {
     EXPECT_NE(table.out.find(name), std::string::npos) << name;
   }
 }

@@ -3,6 +3,7 @@
 // features the catalog relies on (overrides, variants narrowed by task).
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <map>
 #include <set>
 
@@ -85,6 +86,19 @@ TEST(PresetCatalog, StateRunsStoreSkippedFramesForTheProbe) {
   EXPECT_GT(sac.prepared.settings.probe_samples, 0);
   EXPECT_EQ(sac.prepared.settings.frame_stack, 1);
   EXPECT_DOUBLE_EQ(agent_double(find_run(runs, "cartpole-swingup__sac_idm_aux__s2"), "critic_lr"), 1e-3);
+}
+
+TEST(PresetCatalog, AFolderNamedAfterAPresetIsNotTakenForIt) {
+  // `sweep --preset fig4 --out fig4` run again from the folder that holds the sweep.
+  const auto folder = std::filesystem::temp_directory_path() / "skipframe_preset_cwd";
+  std::filesystem::create_directories(folder / "fig4");
+  const auto previous = std::filesystem::current_path();
+  std::filesystem::current_path(folder);
+  std::size_t runs = 0;
+  EXPECT_NO_THROW(runs = load_preset("fig4").runs.size());
+  std::filesystem::current_path(previous);
+  EXPECT_EQ(runs, 6u * 3u * 5u);
+  std::filesystem::remove_all(folder);
 }
 
 TEST(PresetCatalog, PaperCodeReadingDiffersWhereTheReferenceCodeDid) {

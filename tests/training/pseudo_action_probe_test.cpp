@@ -130,6 +130,11 @@ TEST(PseudoActionProbe, RecordedIsZeroAndRandomMissesByMoreThanTheAverage) {
   EXPECT_GT(average, 1e-6);
   EXPECT_GT(random, 2.0 * average);
   EXPECT_GT(random, hold);
+  // The searched best constant action starts from the average and keeps only improvements; with
+  // the action changing inside most windows, no constant reproduces them exactly.
+  const double best = result.candidates.at("best").state_error;
+  EXPECT_LE(best, average);
+  EXPECT_GT(best, 1e-6);
 
   // The same seed draws the same samples: the probe is a pure function of the store and seed.
   const ProbeResult again = probe_pseudo_actions(store, *env, agent, options);
@@ -203,6 +208,8 @@ TEST(PseudoActionProbe, TrainerLogsTheProbeAtEachEvaluation) {
     EXPECT_LT(std::stod(train[row][column("probe_recorded_state_error")]), 1e-5);
     EXPECT_GT(std::stod(train[row][column("probe_idm_state_error")]), 0.0);
     EXPECT_GT(std::stod(train[row][column("probe_random_state_error")]), 0.0);
+    EXPECT_LE(std::stod(train[row][column("probe_best_state_error")]),
+              std::stod(train[row][column("probe_average_state_error")]));
     EXPECT_EQ(train[row][column("probe_random_pixel_error")], "nan");  // states: nothing rendered
   }
   EXPECT_EQ(probed_rows, 2);
