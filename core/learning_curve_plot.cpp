@@ -101,13 +101,15 @@ std::vector<const CurveGroup*> in_legend_order(const std::vector<const CurveGrou
   return ordered;
 }
 
-std::string series_data(const CurveGroup& group, std::int64_t x_max, std::size_t* points) {
+std::string series_data(const CurveGroup& group, std::int64_t x_max, bool log_y, std::size_t* points) {
   std::string text = fmt::format("# {} / {}: env step / 1000, mean, mean - std, mean + std, seeds counted\n",
                                  group.task, group.label);
   const std::vector<CurveStatistic> curve = mean_curve(group, x_max);
   for (const CurveStatistic& point : curve) {
     const SeedStatistic& s = point.statistic;
-    text += fmt::format("{} {} {} {} {}\n", static_cast<double>(point.env_step) / 1000.0, s.mean, s.mean - s.std,
+    // On a log axis a band reaching 0 or below would vanish: it stops at a tenth of the mean.
+    const double low = log_y ? std::max(s.mean - s.std, 0.1 * s.mean) : s.mean - s.std;
+    text += fmt::format("{} {} {} {} {}\n", static_cast<double>(point.env_step) / 1000.0, s.mean, low,
                         s.mean + s.std, s.count);
   }
   *points = curve.size();
@@ -206,7 +208,7 @@ void plot_learning_curves(const std::vector<CurveGroup>& runs, const std::vector
     series.group = &group;
     series.colour = colour;
     series.file_name = fmt::format("series_{:02d}.dat", ++series_number);
-    write_text(data_dir / series.file_name, series_data(group, x_max, &series.points));
+    write_text(data_dir / series.file_name, series_data(group, x_max, options.log_y, &series.points));
     if (series.points > 0) into->push_back(series);
   };
   for (Panel& panel : panels) {
@@ -287,7 +289,8 @@ void plot_learning_curves(const std::vector<CurveGroup>& runs, const std::vector
     script += fmt::format("set title {} font 'DejaVu Sans,13'\n", quoted(panel.task));
     script += fmt::format("set xrange [0:{}]\n", static_cast<double>(panel.x_max) / 1000.0);
     // Returns (and probe errors) are non-negative; the top follows the data (not the next tic) plus headroom.
-    script += "set yrange [0:*]\nset autoscale yfixmax\nset offsets 0, 0, graph 0.06, 0\n";
+    script += options.log_y ? "set logscale y\nset yrange [*:*]\nset offsets 0, 0, 0, 0\n"
+                            : "set yrange [0:*]\nset autoscale yfixmax\nset offsets 0, 0, graph 0.06, 0\n";
     script += bottom ? "set xlabel 'env steps (×1000)'\n" : "unset xlabel\n";
     script += column == 0 ? fmt::format("set ylabel {}\n", quoted(options.y_label)) : "unset ylabel\n";
     std::vector<std::string> elements;
@@ -316,7 +319,7 @@ void plot_learning_curves(const std::vector<CurveGroup>& runs, const std::vector
   script += fmt::format("set origin 0,0\nset size 1,{}\n", legend_fraction);
   script += "unset title\nunset xlabel\nunset ylabel\nunset border\nunset tics\nunset grid\n";
   script += "set lmargin 0\nset rmargin 0\nset tmargin 0\nset bmargin 0\nset offsets 0, 0, 0, 0\n";
-  script += "set xrange [0:1]\nset yrange [0:1]\n";
+  script += "unset logscale y\nset xrange [0:1]\nset yrange [0:1]\n";
   script += fmt::format("set key horizontal center center reverse Left maxcols {} samplen 3.5 spacing 1.3 width 1 font 'DejaVu Sans,11'\n",
                         per_row);
   script += fmt::format("set label 2 {} at screen 0.99, screen 0.02 right font 'DejaVu Sans,9' tc rgb '#666666'\n",

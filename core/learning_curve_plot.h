@@ -21,6 +21,7 @@ struct LearningCurvePlotOptions {
   std::int64_t max_env_steps = 0;  // x axis end; 0: each panel ends at its runs' last evaluation
   bool keep_script = false;       // keep FILE.gp and FILE.data/ beside the PNG
   std::string y_label = "episode return";  // what the curves are (plot --probe draws errors)
+  bool log_y = false;             // a logarithmic y axis (errors spanning decades); values must be > 0
   int panel_width = 460;          // pixels per panel
   int panel_height = 340;
 };

@@ -74,7 +74,9 @@ void run_plot(const PlotArgs& args) {
                   args.probe, loaded.size(), args.probe);
     }
     references.clear();
-    options.y_label = args.probe == "state_error" ? "probe state error" : "probe pixel error";
+    options.y_label = args.probe == "state_error" ? "probe state error (log scale)" : "probe pixel error (log scale)";
+    // The candidates' errors span decades (the average's ~1e-3 to a random action's ~0.2).
+    options.log_y = true;
   }
   plot_learning_curves(runs, references, options);
   if (!args.probe.empty()) {
