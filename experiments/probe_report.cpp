@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -39,17 +40,38 @@ ProbeRows read_probes(const std::filesystem::path& run_directory) {
   return rows;
 }
 
-std::string format_cell(const std::vector<double>& values, int seeds) {
-  if (values.empty()) return "-";
-  double mean = 0.0;
-  for (double value : values) mean += value;
-  mean /= static_cast<double>(values.size());
-  double variance = 0.0;
-  for (double value : values) variance += (value - mean) * (value - mean);
-  const double std = std::sqrt(variance / static_cast<double>(values.size()));
-  const std::string count = static_cast<int>(values.size()) == seeds ? fmt::format("{}", seeds)
-                                                                     : fmt::format("{}/{}", values.size(), seeds);
-  return fmt::format("{:.3g} ± {:.2g} ({})", mean, std, count);
+// "mean ± std (n)", "(n/N)" when only n of the N seeds have reached the step; "-" without values.
+std::string format_cell(const SeedStatistic& statistic) {
+  if (statistic.count == 0) return "-";
+  const std::string count = statistic.count == statistic.total
+                                ? fmt::format("{}", statistic.total)
+                                : fmt::format("{}/{}", statistic.count, statistic.total);
+  return fmt::format("{:.3g} ± {:.2g} ({})", statistic.mean, statistic.std, count);
+}
+
+// One candidate's logged errors of one kind as a curve: every seed of `group` (a seed that never
+// measured it has no points), each probe that measured it as a point.
+CurveGroup candidate_curve(const CurveGroup& group, const std::vector<ProbeRows>& probes, const std::string& candidate,
+                           const std::string& kind) {
+  const std::string column = fmt::format("probe_{}_{}", candidate, kind);
+  CurveGroup curve;
+  curve.task = group.task + " " + group.label;
+  curve.method = candidate;
+  curve.label = candidate;
+  curve.obs = group.obs;
+  curve.action_repeat = group.action_repeat;
+  for (std::size_t k = 0; k < probes.size(); ++k) {
+    SeedCurve points;
+    points.seed = group.seeds[k].seed;
+    points.source = group.seeds[k].source;
+    points.covered_env_steps = group.seeds[k].covered_env_steps;
+    for (const auto& [step, values] : probes[k]) {
+      const auto found = values.find(column);
+      if (found != values.end() && !std::isnan(found->second)) points.points.push_back({step, found->second});
+    }
+    curve.seeds.push_back(points);
+  }
+  return curve;
 }
 
 }  // namespace
@@ -84,26 +106,17 @@ std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::v
 
   std::vector<std::vector<std::string>> rows;
   for (std::size_t g = 0; g < runs.size(); ++g) {
-    const int seeds = static_cast<int>(runs[g].seeds.size());
+    std::vector<CurveGroup> columns;  // in header order
+    for (const std::string& kind : kinds) {
+      for (const std::string& candidate : probe_candidate_names()) {
+        columns.push_back(candidate_curve(runs[g], probes[g], candidate, kind));
+      }
+    }
     for (std::int64_t step : steps) {
       std::vector<std::string> row = {runs[g].task, runs[g].label, format_env_step(step)};
-      for (const std::string& kind : kinds) {
-        for (const std::string& candidate : probe_candidate_names()) {
-          const std::string column = fmt::format("probe_{}_{}", candidate, kind);
-          std::vector<double> values;
-          for (std::size_t k = 0; k < probes[g].size(); ++k) {
-            // As for returns: a seed that has not trained up to the step yet is left out.
-            if (runs[g].seeds[k].covered_env_steps < step) continue;
-            const ProbeRows& seed = probes[g][k];
-            auto at = seed.upper_bound(step);  // the last probe at or before the step
-            if (at == seed.begin()) continue;
-            --at;
-            const auto found = at->second.find(column);
-            if (found != at->second.end() && !std::isnan(found->second)) values.push_back(found->second);
-          }
-          row.push_back(format_cell(values, seeds));
-        }
-      }
+      // The rule of the return tables: each seed's last probe at or before the step, once the seed
+      // has trained up to the step.
+      for (const CurveGroup& column : columns) row.push_back(format_cell(statistic_at(column, step)));
       rows.push_back(row);
     }
   }
@@ -122,24 +135,11 @@ std::vector<CurveGroup> probe_curves(const std::vector<CurveGroup>& runs, const 
     for (const SeedCurve& seed : group.seeds) seeds.push_back(read_probes(seed.source));
     for (const std::string& candidate : probe_candidate_names()) {
       if (candidate == "recorded") continue;
-      const std::string column = fmt::format("probe_{}_{}", candidate, kind);
-      CurveGroup curve;
-      curve.task = group.task + " " + group.label;
-      curve.method = candidate;
-      curve.label = candidate;
-      curve.obs = group.obs;
-      curve.action_repeat = group.action_repeat;
-      for (std::size_t k = 0; k < seeds.size(); ++k) {
-        SeedCurve points;
-        points.seed = group.seeds[k].seed;
-        points.source = group.seeds[k].source;
-        points.covered_env_steps = group.seeds[k].covered_env_steps;
-        for (const auto& [step, values] : seeds[k]) {
-          const auto found = values.find(column);
-          if (found != values.end() && !std::isnan(found->second)) points.points.push_back({step, found->second});
-        }
-        if (!points.points.empty()) curve.seeds.push_back(points);
-      }
+      CurveGroup curve = candidate_curve(group, seeds, candidate, kind);
+      // A figure draws only the seeds that measured the candidate.
+      curve.seeds.erase(std::remove_if(curve.seeds.begin(), curve.seeds.end(),
+                                       [](const SeedCurve& seed) { return seed.points.empty(); }),
+                        curve.seeds.end());
       if (!curve.seeds.empty()) curves.push_back(curve);
     }
   }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <random>
+#include <utility>
 
 #include "agents/inverse_dynamics_agent.h"
 #include "buffers/uniform_index.h"
@@ -139,9 +140,9 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, DmcEnv& env, Agent& agent, 
   const int first = 1;
   const int coordinates = spec.physics_qpos_dim + spec.physics_qvel_dim;
   std::vector<std::vector<double>> targets(n);  // recorded end states, [n][coordinates]
-  // [candidate][sample][coordinate]: reached - recorded
-  std::vector<std::vector<std::vector<double>>> differences(names.size(), std::vector<std::vector<double>>(n));
-  std::vector<double> pixel_totals(names.size(), 0.0);
+  std::vector<std::pair<std::int64_t, std::int64_t>> frames(n);  // frame ids of o_u and o_{u+K}
+  // Per candidate: the sum over samples of the state error, and of the pixel error.
+  std::vector<double> state_totals(names.size(), 0.0), pixel_totals(names.size(), 0.0);
 
   const std::size_t frame_bytes = spec.frame_bytes();
   std::vector<std::uint8_t> frame(pixels ? frame_bytes : 0);
@@ -152,7 +153,8 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, DmcEnv& env, Agent& agent, 
   // The recorded end states first: their spread scales each coordinate, and the search for the
   // best constant action minimises the same normalised error the table reports.
   for (int i = 0; i < n; ++i) {
-    const double* end_state = store.physics_state(store.newest_frame_ids(ReplayView::D2, positions[i]).second);
+    frames[i] = store.newest_frame_ids(ReplayView::D2, positions[i]);
+    const double* end_state = store.physics_state(frames[i].second);
     targets[i].assign(end_state + first, end_state + first + coordinates);
   }
   std::vector<double> scale(coordinates, 0.0);
@@ -166,22 +168,25 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, DmcEnv& env, Agent& agent, 
   }
 
   for (int i = 0; i < n; ++i) {
-    const double* start_state = store.physics_state(store.newest_frame_ids(ReplayView::D2, positions[i]).first);
+    const double* start_state = store.physics_state(frames[i].first);
     start.assign(start_state, start_state + replay.physics_state_dim);
     const auto roll_out = [&](const ActionSequence& sequence) {
       env.restore_physics(start);
       for (const std::vector<double>& action : sequence) env.step_physics(action);
       env.physics().flat_state(reached);
     };
-    // Sum over coordinates of ((reached - recorded) / scale)^2 for an action held K steps.
-    const auto held_cost = [&](const std::vector<double>& action) {
-      roll_out(held(action, k));
-      double cost = 0.0;
+    // Sum over coordinates of ((reached - recorded) / scale)^2 for the state reached last.
+    const auto squared_error = [&] {
+      double squared = 0.0;
       for (int d = 0; d < coordinates; ++d) {
         const double normalised = (reached[first + d] - targets[i][d]) / scale[d];
-        cost += normalised * normalised;
+        squared += normalised * normalised;
       }
-      return cost;
+      return squared;
+    };
+    const auto held_cost = [&](const std::vector<double>& action) {
+      roll_out(held(action, k));
+      return squared_error();
     };
 
     const std::vector<double> first_action = row_of(batch.window_first_actions, i, a);
@@ -213,9 +218,7 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, DmcEnv& env, Agent& agent, 
         sequence = held(random, k);
       }
       roll_out(sequence);
-      std::vector<double>& difference = differences[c][i];
-      difference.resize(coordinates);
-      for (int d = 0; d < coordinates; ++d) difference[d] = reached[first + d] - targets[i][d];
+      state_totals[c] += std::sqrt(squared_error() / coordinates);
 
       if (i < rendered) {
         env.render_into(frame.data());
@@ -236,17 +239,8 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, DmcEnv& env, Agent& agent, 
   result.action_repeat = k;
   result.env_steps = store.env_steps_added();
   for (std::size_t c = 0; c < names.size(); ++c) {
-    double total = 0.0;
-    for (int i = 0; i < n; ++i) {
-      double squared = 0.0;
-      for (int d = 0; d < coordinates; ++d) {
-        const double normalised = differences[c][i][d] / scale[d];
-        squared += normalised * normalised;
-      }
-      total += std::sqrt(squared / coordinates);
-    }
     CandidateError error;
-    error.state_error = total / n;
+    error.state_error = state_totals[c] / n;
     if (rendered > 0) error.pixel_error = pixel_totals[c] / rendered;
     result.candidates[names[c]] = error;
   }
