@@ -37,19 +37,22 @@ find_package(Threads REQUIRED)
 find_library(OSMESA_LIBRARY NAMES OSMesa REQUIRED)
 find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
 
-execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE SKIPFRAME_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT SKIPFRAME_GIT_COMMIT)
-  set(SKIPFRAME_GIT_COMMIT "unknown")
-endif()
+# The commit every binary (and every run's summary.json) names is written at build time, so a
+# build after a new commit or an edit records it (cmake/write_git_commit.cmake).
+set(SKIPFRAME_GIT_COMMIT_SOURCE ${CMAKE_BINARY_DIR}/generated/git_commit.cpp)
+add_custom_target(skipframe_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${SKIPFRAME_GIT_COMMIT_SOURCE}
+          -P ${CMAKE_SOURCE_DIR}/cmake/write_git_commit.cmake
+  BYPRODUCTS ${SKIPFRAME_GIT_COMMIT_SOURCE}
+  COMMENT "Recording the source commit" VERBATIM)
 
 # ---- core: config, seeding, logging, timing, errors (no torch) ----
 file(GLOB SKIPFRAME_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/core/*.cpp)
-add_library(skipframe_core STATIC ${SKIPFRAME_CORE_SOURCES})
+add_library(skipframe_core STATIC ${SKIPFRAME_CORE_SOURCES} ${SKIPFRAME_GIT_COMMIT_SOURCE})
+add_dependencies(skipframe_core skipframe_git_commit)
 target_include_directories(skipframe_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(skipframe_core PUBLIC
   SKIPFRAME_VERSION="${PROJECT_VERSION}"
-  SKIPFRAME_GIT_COMMIT="${SKIPFRAME_GIT_COMMIT}"
   SKIPFRAME_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(skipframe_core PUBLIC fmt::fmt spdlog::spdlog nlohmann_json::nlohmann_json
   tomlplusplus::tomlplusplus PNG::PNG Threads::Threads)
@@ -82,6 +85,9 @@ if(SKIPFRAME_WITH_TORCH)
   target_link_libraries(skipframe_torch PUBLIC skipframe_envs skipframe_buffers ${TORCH_LIBRARIES})
   target_compile_definitions(skipframe_torch PUBLIC SKIPFRAME_WITH_TORCH=1)
   target_precompile_headers(skipframe_torch PRIVATE <torch/torch.h>)
+  # Pulls agents/torch_allocator.cpp (LibTorch's CPU allocator, registered before main) into every
+  # program that links this library, including those that call nothing in it.
+  target_link_options(skipframe_torch INTERFACE "LINKER:-u,skipframe_torch_allocator_anchor")
 endif()
 
 # ---- trainer: the off-policy loop over the seams above (no torch: agents come in by interface) ----
@@ -124,6 +130,9 @@ foreach(test_dir ${SKIPFRAME_TEST_DIRS})
       endif()
       target_include_directories(test_${layer} PRIVATE ${CMAKE_SOURCE_DIR})
       target_compile_definitions(test_${layer} PRIVATE SKIPFRAME_BINARY="$<TARGET_FILE:skipframe>")
+      if(layer STREQUAL "cli")
+        target_compile_definitions(test_${layer} PRIVATE SKIPFRAME_CMAKE_COMMAND="${CMAKE_COMMAND}")
+      endif()
       if(layer STREQUAL "cli" OR layer STREQUAL "training")
         add_dependencies(test_${layer} skipframe)  # these tests run the program itself
       endif()

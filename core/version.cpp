@@ -3,6 +3,6 @@
 namespace skipframe {
 
 const char* version() { return SKIPFRAME_VERSION; }
-const char* git_commit() { return SKIPFRAME_GIT_COMMIT; }
+// git_commit() is generated at build time (cmake/write_git_commit.cmake).
 
 }  // namespace skipframe

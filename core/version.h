@@ -1,5 +1,6 @@
 #pragma once
-// Version and commit baked in at configure time, recorded in every run's summary.
+// The version, and the commit the binary was built from ("-dirty" when tracked files differed from
+// it, "unknown" outside a git checkout), recorded in every run's summary.
 namespace skipframe {
 
 const char* version();

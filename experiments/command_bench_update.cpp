@@ -17,8 +17,10 @@
 #include <random>
 #include <thread>
 
+#include "agents/operator_profile.h"
 #include "agents/sac_config.h"
 #include "agents/settings_table.h"
+#include "agents/torch_allocator.h"
 #include "agents/torch_runtime.h"
 #include "agents/update_cost.h"
 #include "buffers/replay_store.h"
@@ -57,6 +59,8 @@ struct BenchUpdateArgs {
   int steps = 0;     // timed agent steps; 0 = 6 for pixels, 200 for states
   int warmup = 2;    // untimed agent steps first (allocations, oneDNN primitives)
   int episodes = 2;  // episodes in the store
+  int profile = 0;   // critic updates run under the operator profiler (0 = none)
+  bool profile_shapes = false;  // list the profiled operators by input sizes too
   std::vector<std::string> overrides;
   bool json = false;
   std::string out;
@@ -92,6 +96,7 @@ nlohmann::ordered_json run_bench(const BenchUpdateArgs& args) {
   if (args.batch < 1) usage_error("--batch {} is out of range: it must be >= 1", args.batch);
   if (args.steps < 0) usage_error("--steps {} is out of range: it must be >= 1 (0 = the default)", args.steps);
   if (args.episodes < 1) usage_error("--episodes {} is out of range: it must be >= 1", args.episodes);
+  if (args.profile < 0) usage_error("--profile {} is out of range: it must be >= 0", args.profile);
   Config config;
   config.set_string("run.task", args.task);
   config.set_string("run.method", args.method);
@@ -176,6 +181,27 @@ nlohmann::ordered_json run_bench(const BenchUpdateArgs& args) {
   for (int i = 0; i < critic_repeats; ++i) method.agent->update_critic(extra_batch);
   const double critic_ms = critic_watch.seconds() * 1e3 / critic_repeats;
 
+  // The same critic update, operator by operator (the profiler adds a few microseconds a call).
+  nlohmann::ordered_json operator_table = nlohmann::ordered_json::array();
+  if (args.profile > 0) {
+    Stopwatch profile_watch;
+    const std::vector<OperatorTime> operators = profile_operators([&] {
+      for (int i = 0; i < args.profile; ++i) method.agent->update_critic(extra_batch);
+    }, args.profile_shapes);
+    const double profiled_ms = profile_watch.seconds() * 1e3 / args.profile;
+    for (const OperatorTime& op : operators) {
+      const double self_ms = op.self_ms / args.profile;
+      if (self_ms < 0.05) continue;  // the long tail of bookkeeping operators
+      nlohmann::ordered_json row;
+      row["operator"] = op.name;
+      if (args.profile_shapes) row["input_shapes"] = op.input_shapes;
+      row["calls_per_update"] = static_cast<double>(op.calls) / args.profile;
+      row["self_ms_per_update"] = self_ms;
+      row["share_of_update"] = self_ms / profiled_ms;
+      operator_table.push_back(row);
+    }
+  }
+
   nlohmann::ordered_json report;
   report["benchmark"] = "update";
   report["task"] = s.task;
@@ -183,6 +209,7 @@ nlohmann::ordered_json run_bench(const BenchUpdateArgs& args) {
   report["obs"] = s.obs;
   report["batch"] = s.batch_size;
   report["threads"] = torch_thread_count();
+  report["torch_allocator"] = torch_cpu_allocator_name();
   report["action_repeat"] = s.action_repeat;
   report["extra_updates"] = s.extra_updates;
   report["agent_steps_timed"] = steps;
@@ -197,6 +224,7 @@ nlohmann::ordered_json run_bench(const BenchUpdateArgs& args) {
   breakdown["other"] = std::max(0.0, step_ms - accounted * 1e3 / steps);
   report["breakdown_ms"] = breakdown;
   report["critic_update_ms"] = critic_ms;
+  if (args.profile > 0) report["critic_update_operators"] = operator_table;
 
   const std::string agent_name = method_spec_for(s).agent;
   if (agent_name == "sac") {
@@ -236,6 +264,15 @@ void print_text(const nlohmann::ordered_json& r) {
                r["conv_gflops"].get<double>(), 100.0 * r["critic_fraction_of_conv"].get<double>(),
                r["conv_mix_gflops"].get<double>(), 100.0 * r["critic_fraction_of_conv_mix"].get<double>());
   fmt::print("\n");
+  if (r.contains("critic_update_operators")) {
+    fmt::print("  critic update by operator (self time per update):\n");
+    for (const auto& row : r["critic_update_operators"]) {
+      fmt::print("    {:<44} {:>6.1f} calls {:>8.2f} ms {:>5.1f}%{}\n", row["operator"].get<std::string>(),
+                 row["calls_per_update"].get<double>(), row["self_ms_per_update"].get<double>(),
+                 100.0 * row["share_of_update"].get<double>(),
+                 row.contains("input_shapes") ? "  " + row["input_shapes"].get<std::string>() : std::string());
+    }
+  }
 }
 
 }  // namespace
@@ -256,6 +293,10 @@ void add_bench_update_command(CLI::App& bench) {
   command->add_option("--warmup", args->warmup, "Untimed agent steps first")->check(CLI::Range(0, 1000))
       ->capture_default_str();
   command->add_option("--episodes", args->episodes, "Episodes in the store")->capture_default_str();
+  command->add_option("--profile", args->profile,
+                      "Also run this many critic updates under LibTorch's profiler and list their operators")
+      ->capture_default_str();
+  command->add_flag("--profile-shapes", args->profile_shapes, "With --profile: list operators by input sizes too");
   command->add_option("--set", args->overrides, "Override any run setting: key=value (repeatable)");
   command->add_flag("--json", args->json, "Print one JSON object");
   command->add_option("--out", args->out, "Also write the JSON to this file");

@@ -30,7 +30,9 @@ void expect_only_critic_changes(const AgentContext& context, bool with_idm) {
   EXPECT_TRUE(testing::changed(actor, agent.actor()).empty());
   EXPECT_TRUE(testing::changed(target, agent.critic_target()).empty());
   EXPECT_TRUE(torch::equal(log_alpha, agent.log_alpha().detach()));
-  if (with_idm) EXPECT_TRUE(testing::changed(idm, *agent.inverse_dynamics()).empty());
+  if (with_idm) {
+    EXPECT_TRUE(testing::changed(idm, *agent.inverse_dynamics()).empty());
+  }
   EXPECT_EQ(agent.critic_updates(), 2);
   EXPECT_EQ(agent.full_updates(), 1);
 }

@@ -63,6 +63,38 @@ TEST(BenchUpdateCommand, StateSacHasNoConvolutionCeiling) {
   EXPECT_GT(report["critic_gflops"].get<double>(), 0.0);
 }
 
+TEST(BenchUpdateCommand, ProfileListsTheCriticUpdatesOperators) {
+  const auto result = run_skipframe(std::string("bench update --task cartpole-swingup --method sac --obs pixels "
+                                                "--batch 8 --steps 1 --warmup 1 --episodes 1 --profile 2 "
+                                                "--profile-shapes --json ") + kTinyPixels);
+  ASSERT_EQ(result.exit_status, 0) << result.err;
+  const auto report = nlohmann::json::parse(result.out);
+  EXPECT_EQ(report["torch_allocator"], "malloc");
+  ASSERT_TRUE(report.contains("critic_update_operators"));
+  const auto& rows = report["critic_update_operators"];
+  ASSERT_FALSE(rows.empty());
+  double previous = 1e300, share = 0.0;
+  bool convolution = false, convolution_gradient = false;
+  for (const auto& row : rows) {
+    const double self_ms = row["self_ms_per_update"].get<double>();
+    EXPECT_LE(self_ms, previous) << "rows are sorted by self time";
+    previous = self_ms;
+    share += row["share_of_update"].get<double>();
+    const std::string name = row["operator"].get<std::string>();
+    if (name == "aten::convolution_backward") {
+      convolution_gradient = true;
+      // One weight (and input) gradient per conv layer and update: the trunk has 4.
+      EXPECT_DOUBLE_EQ(row["calls_per_update"].get<double>(), 1.0) << row["input_shapes"];
+    }
+    if (name.find("convolution") != std::string::npos && name != "aten::convolution_backward") convolution = true;
+    EXPECT_FALSE(row["input_shapes"].get<std::string>().empty()) << name;
+  }
+  EXPECT_TRUE(convolution);
+  EXPECT_TRUE(convolution_gradient);
+  EXPECT_GT(share, 0.3);   // self times are most of the profiled update ...
+  EXPECT_LE(share, 1.05);  // ... and never more than all of it
+}
+
 TEST(BenchUpdateCommand, BadInputIsOneClearLine) {
   const auto unknown_method = run_skipframe("bench update --method sac_turbo --obs states --steps 1");
   EXPECT_EQ(unknown_method.exit_status, 2);
@@ -70,6 +102,9 @@ TEST(BenchUpdateCommand, BadInputIsOneClearLine) {
   const auto bad_key = run_skipframe("bench update --obs states --steps 1 --set agent.hidden_dims=3");
   EXPECT_EQ(bad_key.exit_status, 2);
   EXPECT_NE(bad_key.err.find("hidden_dims"), std::string::npos) << bad_key.err;
+  const auto bad_profile = run_skipframe("bench update --obs states --profile -3");
+  EXPECT_EQ(bad_profile.exit_status, 2);
+  EXPECT_NE(bad_profile.err.find("--profile"), std::string::npos) << bad_profile.err;
   const auto bad_batch = run_skipframe("bench update --obs states --batch 0");
   EXPECT_EQ(bad_batch.exit_status, 2);
   EXPECT_NE(bad_batch.err.find("--batch"), std::string::npos) << bad_batch.err;

@@ -37,6 +37,7 @@ TEST(PresetCatalog, EveryPresetExpandsToItsExpectedRunsAndEveryRunPrepares) {
       {"fig9", 3 * 1 * 4 * 5},           // M = 1..4
       {"paper-code", 4 * 3 * 5},         // Exp1's four tasks
       {"paper-code-fig7", 3 * 2 * 3 * 5},
+      {"pixels-cartpole", 1 * 3 * 3},   // fig4's methods from pixels on cartpole, 3 seeds
       {"smoke", 2 * 7 * 2},              // every method, two tasks, pixels and states, one seed
       {"states-100k", 6 * 4 * 5},        // fig4's and fig6's methods from states
       {"table1", 3},
@@ -86,6 +87,19 @@ TEST(PresetCatalog, StateRunsStoreSkippedFramesForTheProbe) {
   EXPECT_GT(sac.prepared.settings.probe_samples, 0);
   EXPECT_EQ(sac.prepared.settings.frame_stack, 1);
   EXPECT_DOUBLE_EQ(agent_double(find_run(runs, "cartpole-swingup__sac_idm_aux__s2"), "critic_lr"), 1e-3);
+}
+
+TEST(PresetCatalog, PixelCartpoleRunsAreProbeableAndCheckpointOften) {
+  const std::vector<PlannedRun> runs = plan_runs(load_preset("pixels-cartpole").runs, nullptr);
+  const PlannedRun& sac = find_run(runs, "cartpole-swingup__sac__s3");
+  EXPECT_EQ(sac.prepared.settings.obs, "pixels");
+  EXPECT_EQ(sac.prepared.settings.action_repeat, 8);
+  EXPECT_EQ(sac.prepared.settings.batch_size, 128);  // the paper's
+  EXPECT_EQ(sac.prepared.settings.env_steps, 100000);
+  EXPECT_EQ(sac.prepared.settings.skipped_frames, "store");  // plain SAC never reads D2: kept for the probe
+  EXPECT_TRUE(sac.prepared.settings.physics);
+  EXPECT_EQ(sac.prepared.settings.checkpoint_every, 5000);
+  EXPECT_DOUBLE_EQ(agent_double(find_run(runs, "cartpole-swingup__sac_idm__s1"), "idm_lr"), 1e-3);
 }
 
 TEST(PresetCatalog, AFolderNamedAfterAPresetIsNotTakenForIt) {
