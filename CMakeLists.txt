@@ -82,7 +82,10 @@ if(SKIPFRAME_WITH_TORCH)
   file(GLOB SKIPFRAME_TORCH_SOURCES CONFIGURE_DEPENDS
     ${CMAKE_SOURCE_DIR}/agents/*.cpp ${CMAKE_SOURCE_DIR}/augment/*.cpp)
   add_library(skipframe_torch STATIC ${SKIPFRAME_TORCH_SOURCES})
-  target_link_libraries(skipframe_torch PUBLIC skipframe_envs skipframe_buffers ${TORCH_LIBRARIES})
+  # oneDNN, which LibTorch links for its convolutions, also runs the linear layers' products
+  # (agents/gemm_linear.h): found by its runtime name, as Debian's libtorch depends on it.
+  find_library(DNNL_LIBRARY NAMES dnnl libdnnl.so.3 libdnnl.so.2 REQUIRED)
+  target_link_libraries(skipframe_torch PUBLIC skipframe_envs skipframe_buffers ${TORCH_LIBRARIES} ${DNNL_LIBRARY})
   target_compile_definitions(skipframe_torch PUBLIC SKIPFRAME_WITH_TORCH=1)
   target_precompile_headers(skipframe_torch PRIVATE <torch/torch.h>)
   # Pulls agents/torch_allocator.cpp (LibTorch's CPU allocator, registered before main) into every

@@ -1,8 +1,8 @@
 #include "agents/actor.h"
 
 #include <torch/nn/modules/activation.h>
-#include <torch/nn/modules/linear.h>
 
+#include "agents/gemm_linear.h"
 #include "agents/tanh_gaussian.h"
 
 namespace skipframe {
@@ -11,9 +11,9 @@ Actor::Actor(std::int64_t trunk_dim, int feature_dim, bool encoder_tanh, int hid
              double log_std_min, double log_std_max)
     : log_std_min_(log_std_min), log_std_max_(log_std_max) {
   head = register_module("head", std::make_shared<EncoderHead>(trunk_dim, feature_dim, encoder_tanh));
-  mlp = register_module("mlp", torch::nn::Sequential(torch::nn::Linear(feature_dim, hidden_dim), torch::nn::ReLU(),
-                                                     torch::nn::Linear(hidden_dim, hidden_dim), torch::nn::ReLU(),
-                                                     torch::nn::Linear(hidden_dim, 2 * action_dim)));
+  mlp = register_module("mlp", torch::nn::Sequential(GemmLinear(feature_dim, hidden_dim), torch::nn::ReLU(),
+                                                     GemmLinear(hidden_dim, hidden_dim), torch::nn::ReLU(),
+                                                     GemmLinear(hidden_dim, 2 * action_dim)));
 }
 
 std::pair<torch::Tensor, torch::Tensor> Actor::forward(const torch::Tensor& trunk_features) {

@@ -1,14 +1,15 @@
 #include "agents/critic.h"
 
 #include <torch/nn/modules/activation.h>
-#include <torch/nn/modules/linear.h>
+
+#include "agents/gemm_linear.h"
 
 namespace skipframe {
 
 QFunction::QFunction(int feature_dim, int action_dim, int hidden_dim) {
-  mlp = register_module("mlp", torch::nn::Sequential(torch::nn::Linear(feature_dim + action_dim, hidden_dim),
-                                                     torch::nn::ReLU(), torch::nn::Linear(hidden_dim, hidden_dim),
-                                                     torch::nn::ReLU(), torch::nn::Linear(hidden_dim, 1)));
+  mlp = register_module("mlp", torch::nn::Sequential(GemmLinear(feature_dim + action_dim, hidden_dim),
+                                                     torch::nn::ReLU(), GemmLinear(hidden_dim, hidden_dim),
+                                                     torch::nn::ReLU(), GemmLinear(hidden_dim, 1)));
 }
 
 torch::Tensor QFunction::forward(const torch::Tensor& features, const torch::Tensor& action) {

@@ -1,9 +1,11 @@
 #include "agents/encoder.h"
 
+#include "agents/gemm_linear.h"
+
 namespace skipframe {
 
 EncoderHead::EncoderHead(std::int64_t input_dim, int feature_dim, bool apply_tanh) : tanh_(apply_tanh) {
-  fc = register_module("fc", torch::nn::Linear(input_dim, feature_dim));
+  fc = register_module("fc", GemmLinear(input_dim, feature_dim));
   ln = register_module("ln", torch::nn::LayerNorm(torch::nn::LayerNormOptions({feature_dim})));
 }
 

@@ -3,11 +3,11 @@
 // feature_dim, LayerNorm, and tanh only when asked (output_logits=True in lsf_idm, CURL and RAD:
 // no tanh; SAC-AE and DrQ apply it). The critic and its target own an Encoder; the actor owns only
 // a head and reads the critic's trunk, detached.
-#include <torch/nn/modules/linear.h>
 #include <torch/nn/modules/normalization.h>
 
 #include <memory>
 
+#include "agents/gemm_linear.h"
 #include "agents/encoder_trunk.h"
 
 namespace skipframe {
@@ -17,7 +17,7 @@ class EncoderHead : public torch::nn::Module {
   EncoderHead(std::int64_t input_dim, int feature_dim, bool apply_tanh);
   torch::Tensor forward(const torch::Tensor& trunk_features);
 
-  torch::nn::Linear fc{nullptr};
+  GemmLinear fc{nullptr};
   torch::nn::LayerNorm ln{nullptr};
 
  private:

@@ -1,13 +1,14 @@
 #include "agents/mlp_trunk.h"
 
 #include <torch/nn/modules/activation.h>
-#include <torch/nn/modules/linear.h>
+
+#include "agents/gemm_linear.h"
 
 namespace skipframe {
 
 MlpTrunk::MlpTrunk(int input_dim, int layers, int dim) : input_dim_(input_dim), layers_(layers), dim_(dim) {
   for (int i = 0; i < layers; ++i) {
-    net_->push_back(torch::nn::Linear(i == 0 ? input_dim : dim, dim));
+    net_->push_back(GemmLinear(i == 0 ? input_dim : dim, dim));
     net_->push_back(torch::nn::ReLU());
   }
   register_module("net", net_);
