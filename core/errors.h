@@ -16,6 +16,18 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A command that stopped early on SIGINT or SIGTERM after saving what it could (core/stop_signals.h).
+// The program exits with 128 + the signal's number, as a shell reports a process a signal ended.
+class StoppedBySignal : public std::runtime_error {
+ public:
+  explicit StoppedBySignal(int signal)
+      : std::runtime_error(fmt::format("stopped by signal {}", signal)), signal_(signal) {}
+  int signal() const { return signal_; }
+
+ private:
+  int signal_;
+};
+
 // Throws a UsageError with a fmt-formatted message.
 template <typename... Args>
 [[noreturn]] void usage_error(fmt::format_string<Args...> format, Args&&... args) {

@@ -7,6 +7,7 @@
 
 #include "core/errors.h"
 #include "core/output_directory.h"
+#include "core/stop_signals.h"
 #include "experiments/commands.h"
 #include "experiments/training_run.h"
 
@@ -31,6 +32,17 @@ void print_result(const PreparedRun& run, const TrainingSummary& summary, const 
              summary.best_eval_return, summary.env_steps, summary.wall_s, dir);
 }
 
+// A run stopped by Ctrl-C or SIGTERM (core/stop_signals.h) says how to continue and exits with
+// 128 + the signal; a finished one prints its result.
+void report(const PreparedRun& run, const TrainingSummary& summary, const std::string& dir) {
+  if (summary.stopped_by_signal != 0) {
+    fmt::print(stderr, "{}: stopped after {} env steps{}; continue with: skipframe train --resume {}\n", dir,
+               summary.env_steps, summary.checkpoint_at_stop ? " (checkpoint written)" : "", dir);
+    throw StoppedBySignal(summary.stopped_by_signal);
+  }
+  print_result(run, summary, dir);
+}
+
 void resume_train(const std::string& dir_text) {
   const std::filesystem::path dir(dir_text);
   if (!std::filesystem::is_directory(dir)) usage_error("cannot resume {}: no such directory", dir_text);
@@ -42,7 +54,8 @@ void resume_train(const std::string& dir_text) {
     return;
   }
   const PreparedRun run = prepare_run(Config::load_file(dir / "config.toml"));
-  print_result(run, resume_run(run, dir), dir_text);
+  const StopSignals stop_signals(StopSignals::Repeat::Terminate);
+  report(run, resume_run(run, dir), dir_text);
 }
 
 void run_train(const TrainArgs& args) {
@@ -61,7 +74,8 @@ void run_train(const TrainArgs& args) {
   if (args.video) config.set_bool("run.video", true);
   const PreparedRun run = prepare_run(config);  // all checks before the directory is touched
   prepare_output_directory(args.out, false);
-  print_result(run, execute_run(run, args.out), args.out);
+  const StopSignals stop_signals(StopSignals::Repeat::Terminate);
+  report(run, execute_run(run, args.out), args.out);
 }
 
 }  // namespace

@@ -46,6 +46,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "skipframe: error: %s (see --help)\n", e.what());
     return 2;
+  } catch (const skipframe::StoppedBySignal& e) {
+    return 128 + e.signal();
   } catch (const skipframe::UsageError& e) {
     std::fprintf(stderr, "skipframe: error: %s\n", e.what());
     return 2;

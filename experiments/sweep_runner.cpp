@@ -15,36 +15,13 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "core/stop_signals.h"
 #include "core/stopwatch.h"
 
 namespace skipframe {
 namespace {
 
 namespace fs = std::filesystem;
-
-volatile sig_atomic_t g_stop_signal = 0;
-
-void on_stop_signal(int signal) { g_stop_signal = signal; }
-
-// Installs the stop handlers for the sweep's lifetime and restores the previous ones after.
-class StopSignals {
- public:
-  StopSignals() {
-    g_stop_signal = 0;
-    struct sigaction action {};
-    action.sa_handler = on_stop_signal;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &old_int_);
-    sigaction(SIGTERM, &action, &old_term_);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-
- private:
-  struct sigaction old_int_ {}, old_term_ {};
-};
 
 // Appends `from` to `to` and removes `from`.
 void append_and_remove(const fs::path& from, const fs::path& to) {
@@ -138,7 +115,7 @@ struct Child {
 }  // namespace
 
 SweepOutcome run_sweep(const std::vector<SweepRun>& runs, int jobs, double grace_s) {
-  StopSignals signals;
+  const StopSignals signals(StopSignals::Repeat::Ignore);
   SweepOutcome outcome;
   const std::size_t total = runs.size();
   std::size_t done = 0, next = 0;
@@ -166,7 +143,7 @@ SweepOutcome run_sweep(const std::vector<SweepRun>& runs, int jobs, double grace
     if (ok) {
       ++outcome.finished;
       progress(run, fmt::format("finished in {}, {}", duration_text(child.watch.seconds()), final_return_text(run.dir)));
-    } else if (g_stop_signal != 0) {
+    } else if (stop_signal() != 0) {
       progress(run, fmt::format("stopped (continues with the next sweep); log {}", log.string()));
     } else {
       ++outcome.failed;
@@ -181,7 +158,7 @@ SweepOutcome run_sweep(const std::vector<SweepRun>& runs, int jobs, double grace
   bool terminated = false;
   Stopwatch since_terminate;
   while (true) {
-    while (g_stop_signal == 0 && next < total && static_cast<int>(children.size()) < jobs) {
+    while (stop_signal() == 0 && next < total && static_cast<int>(children.size()) < jobs) {
       const std::size_t index = next++;
       const SweepRun& run = runs[index];
       if (run_state(run.dir) == RunState::Finished) {
@@ -198,10 +175,10 @@ SweepOutcome run_sweep(const std::vector<SweepRun>& runs, int jobs, double grace
       }
       children.emplace(pid, Child{index, log, Stopwatch()});
     }
-    if (children.empty() && (next >= total || g_stop_signal != 0)) break;
+    if (children.empty() && (next >= total || stop_signal() != 0)) break;
 
-    if (g_stop_signal != 0 && !terminated) {
-      fmt::print(stderr, "sweep: stopping {} run(s) (signal {})\n", children.size(), static_cast<int>(g_stop_signal));
+    if (stop_signal() != 0 && !terminated) {
+      fmt::print(stderr, "sweep: stopping {} run(s) (signal {})\n", children.size(), static_cast<int>(stop_signal()));
       for (const auto& [pid, child] : children) ::kill(-pid, SIGTERM);
       terminated = true;
       since_terminate.restart();
@@ -224,8 +201,8 @@ SweepOutcome run_sweep(const std::vector<SweepRun>& runs, int jobs, double grace
     std::error_code ignored;
     fs::remove(runs.front().fresh_log.parent_path(), ignored);  // fails, harmlessly, unless empty
   }
-  outcome.interrupted = g_stop_signal != 0;
-  outcome.signal = g_stop_signal;
+  outcome.interrupted = stop_signal() != 0;
+  outcome.signal = stop_signal();
   return outcome;
 }
 

@@ -22,7 +22,8 @@ struct SweepOutcome {
   int signal = 0;
 };
 
-// Prints one progress line per run as it ends. `grace_s`: how long children get after SIGTERM.
-SweepOutcome run_sweep(const std::vector<SweepRun>& runs, int jobs, double grace_s = 30.0);
+// Prints one progress line per run as it ends. `grace_s`: how long children get after SIGTERM to
+// finish the agent step or evaluation they are in and write their checkpoint, before SIGKILL.
+SweepOutcome run_sweep(const std::vector<SweepRun>& runs, int jobs, double grace_s = 120.0);
 
 }  // namespace skipframe

@@ -17,6 +17,7 @@
 #include "core/binary_file.h"
 #include "core/csv_log.h"
 #include "core/errors.h"
+#include "core/stop_signals.h"
 #include "core/text_file.h"
 #include "core/trainer/checkpoint.h"
 #include "core/trainer/evaluator.h"
@@ -293,8 +294,32 @@ void OffPolicyTrainer::update() {
   }
 }
 
+TrainingSummary OffPolicyTrainer::stop_early() {
+  const int signal = stop_signal();
+  TrainingSummary result;
+  if (pretraining_stopped_) {
+    fmt::print(stderr, "[{}] stopped by signal {} during the IDM pre-training: `train --resume` continues from "
+               "the last checkpoint{}\n", settings_.task, signal,
+               checkpointed_env_steps_ >= 0 ? fmt::format(" (env step {})", checkpointed_env_steps_) : " (none yet: from scratch)");
+    result = summary();
+  } else {
+    save_checkpoint();
+    fmt::print(stderr, "[{}] stopped by signal {} at env step {}: checkpoint written; `train --resume` continues "
+               "from here\n", settings_.task, signal, counters_.env_steps);
+    result = summary();
+    result.checkpoint_at_stop = true;
+  }
+  result.stopped_by_signal = signal;
+  return result;
+}
+
 void OffPolicyTrainer::pretrain_inverse_dynamics() {
   for (int i = 0; i < settings_.idm_pretrain_steps; ++i) {
+    // Pre-training is not checkpointed mid-way: a stop abandons it (the resume redoes it).
+    if (stop_signal() != 0) {
+      pretraining_stopped_ = true;
+      return;
+    }
     store_->sample_d1(settings_.batch_size, sampler_, d1_batch_);
     metrics_.add(relabeler_.fit(d1_batch_, agent_));
   }
@@ -562,6 +587,7 @@ TrainingSummary OffPolicyTrainer::run() {
   Counters& c = counters_;
   while (c.env_steps < s.env_steps) {
     agent_step();
+    if (pretraining_stopped_) return stop_early();
     // The last step always evaluates; its probe goes into the train.csv row of the same step.
     const bool evaluate_now = c.env_steps >= c.next_eval || c.env_steps >= s.env_steps;
     if (evaluate_now) run_probe();
@@ -578,6 +604,7 @@ TrainingSummary OffPolicyTrainer::run() {
       if (c.env_steps < s.env_steps) save_checkpoint();  // the final one follows below
     }
     print_progress();
+    if (stop_signal() != 0) return stop_early();
   }
   if (c.last_eval_step != c.env_steps) run_evaluation();
   if (c.env_steps_at_log != c.env_steps) write_train_row();

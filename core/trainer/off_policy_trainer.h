@@ -51,6 +51,11 @@ struct TrainingSummary {
   std::int64_t agent_steps = 0;
   std::int64_t updates = 0;  // full updates + extra critic updates
   double wall_s = 0.0;       // summed over the processes that trained it (a resume adds on)
+  // The signal that stopped the run before its budget (core/stop_signals.h), 0 when it finished.
+  // The run then wrote a checkpoint at the agent step it had reached, unless the signal came
+  // during the IDM pre-training, whose steps are not checkpointed: then the last checkpoint stands.
+  int stopped_by_signal = 0;
+  bool checkpoint_at_stop = false;
 };
 
 // Fills every "auto" field (action repeat, frame stack, D2 capacity, M, IDM pre-training) from the
@@ -104,6 +109,7 @@ class OffPolicyTrainer {
   void agent_step();
   void update();
   void pretrain_inverse_dynamics();
+  TrainingSummary stop_early();  // after a stop signal: checkpoint (when it can) and the summary so far
   void start_episode();  // resets the env from its generator and starts the episode everywhere
   void write_train_row();
   void run_evaluation();
@@ -137,6 +143,7 @@ class OffPolicyTrainer {
   std::vector<std::vector<double>> episode_actions_;
   std::vector<double> env_state_;  // the last TimeStep's state vector (checked after a replay)
   std::int64_t checkpointed_env_steps_ = -1;
+  bool pretraining_stopped_ = false;  // a stop signal came during the IDM pre-training
   std::vector<double> probe_row_;  // the probe's train.csv values until that row is written
 
   TransitionBatch d1_batch_, d2_batch_, extra_batch_;

@@ -198,6 +198,44 @@ void check_killed_and_resumed(const std::string& name, const Config& config, int
   fs::remove_all(scratch);
 }
 
+TEST(CheckpointResume, StopSignalCheckpointsAndTheResumeEndsLikeTheUninterruptedRun) {
+  // No scheduled checkpoint but the final one: whatever the resume finds was written on SIGTERM.
+  Config config = state_run();
+  config.set_int("run.checkpoint_every", 0);
+  const fs::path scratch = fresh_run_dir("stop_signal_" + std::to_string(::getpid()));
+  const fs::path config_file = write_config(scratch, config);
+  const fs::path reference = scratch / "reference", stopped = scratch / "stopped";
+  fs::create_directories(reference);
+  execute_run(prepare_run(config), reference);
+
+  Child child = spawn_skipframe({"train", "--config", config_file.string(), "--out", stopped.string()});
+  // The evaluation at env step 0, then the first progress rows: training is under way.
+  std::string log;
+  int lines = 0;
+  char c;
+  while (lines < 2 && ::read(child.err_fd, &c, 1) == 1) {
+    log += c;
+    if (c == '\n') ++lines;
+  }
+  ::kill(child.pid, SIGTERM);
+  const int status = run_to_end(child, log);
+  if (status == 0) GTEST_SKIP() << "the run finished before the signal reached it:\n" << log;
+  ASSERT_EQ(status, 128 + SIGTERM) << log;
+  EXPECT_NE(log.find("stopped by signal 15 at env step"), std::string::npos) << log;
+  EXPECT_NE(log.find("train --resume " + stopped.string()), std::string::npos) << log;
+  ASSERT_TRUE(find_checkpoint(stopped).has_value()) << log;
+  EXPECT_FALSE(fs::exists(stopped / "summary.json"));
+
+  std::string resume_log;
+  ASSERT_EQ(run_to_end(spawn_skipframe({"train", "--resume", stopped.string()}), resume_log), 0) << resume_log;
+  EXPECT_EQ(resume_log.find("from scratch"), std::string::npos) << resume_log;
+  EXPECT_EQ(without(read_csv(stopped / "eval.csv"), {"wall_s"}), without(read_csv(reference / "eval.csv"), {"wall_s"}));
+  EXPECT_EQ(without(read_csv(stopped / "train.csv"), {"wall_s", "env_steps_per_s"}),
+            without(read_csv(reference / "train.csv"), {"wall_s", "env_steps_per_s"}));
+  EXPECT_TRUE(fs::exists(stopped / "summary.json"));
+  fs::remove_all(scratch);
+}
+
 TEST(CheckpointResume, StateRunKilledAtRandomPointsEndsLikeTheUninterruptedRun) {
   check_killed_and_resumed("kill_states", state_run(), 3, 11);
 }
