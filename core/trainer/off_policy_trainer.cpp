@@ -295,21 +295,20 @@ void OffPolicyTrainer::update() {
 }
 
 TrainingSummary OffPolicyTrainer::stop_early() {
-  const int signal = stop_signal();
-  TrainingSummary result;
-  if (pretraining_stopped_) {
-    fmt::print(stderr, "[{}] stopped by signal {} during the IDM pre-training: `train --resume` continues from "
-               "the last checkpoint{}\n", settings_.task, signal,
-               checkpointed_env_steps_ >= 0 ? fmt::format(" (env step {})", checkpointed_env_steps_) : " (none yet: from scratch)");
-    result = summary();
-  } else {
+  // How to continue is the command's to say (it knows the directory); this says what was kept.
+  const bool checkpoint = !pretraining_stopped_;
+  if (checkpoint) {
     save_checkpoint();
-    fmt::print(stderr, "[{}] stopped by signal {} at env step {}: checkpoint written; `train --resume` continues "
-               "from here\n", settings_.task, signal, counters_.env_steps);
-    result = summary();
-    result.checkpoint_at_stop = true;
+    fmt::print(stderr, "[{}] stopped by signal {} at env step {}: checkpoint written\n", settings_.task,
+               stop_signal(), counters_.env_steps);
+  } else {
+    fmt::print(stderr, "[{}] stopped by signal {} during the IDM pre-training: the last checkpoint{} stands\n",
+               settings_.task, stop_signal(),
+               checkpointed_env_steps_ >= 0 ? fmt::format(" (env step {})", checkpointed_env_steps_) : " (none yet)");
   }
-  result.stopped_by_signal = signal;
+  TrainingSummary result = summary();
+  result.stopped_by_signal = stop_signal();
+  result.checkpoint_at_stop = checkpoint;
   return result;
 }
 
