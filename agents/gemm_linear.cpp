@@ -1,11 +1,11 @@
 #include "agents/gemm_linear.h"
 
+#include "core/environment_switch.h"
+
 #include <ATen/record_function.h>
 #include <torch/autograd.h>
 #include <torch/nn/functional/linear.h>
 
-#include <cstdlib>
-#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -33,10 +33,7 @@ void sgemm(char transa, char transb, std::int64_t m, std::int64_t n, std::int64_
 }
 
 bool onednn_enabled() {
-  static const bool enabled = [] {
-    const char* choice = std::getenv("SKIPFRAME_GEMM");
-    return choice == nullptr || std::strcmp(choice, "torch") != 0;
-  }();
+  static const bool enabled = !environment_variable_is("SKIPFRAME_GEMM", "torch");
   return enabled;
 }
 

@@ -1,11 +1,12 @@
 #include "agents/torch_allocator.h"
 
+#include "core/environment_switch.h"
+
 #include <c10/core/Allocator.h>
 #include <c10/core/CPUAllocator.h>
 
 #include <cstdint>
 #include <cstdlib>
-#include <cstring>
 #include <new>
 
 // Referenced by the linker (CMakeLists.txt: -u skipframe_torch_allocator_anchor) so that this
@@ -43,8 +44,7 @@ class MallocCpuAllocator final : public c10::Allocator {
 };
 
 bool use_default_allocator() {
-  const char* choice = std::getenv("SKIPFRAME_TORCH_ALLOCATOR");
-  return choice != nullptr && std::strcmp(choice, "default") == 0;
+  return environment_variable_is("SKIPFRAME_TORCH_ALLOCATOR", "default");
 }
 
 MallocCpuAllocator malloc_cpu_allocator;

@@ -1,9 +1,9 @@
 #include "core/malloc_tuning.h"
 
+#include "core/environment_switch.h"
+
 #include <malloc.h>
 
-#include <cstdlib>
-#include <cstring>
 
 namespace skipframe {
 
@@ -13,8 +13,7 @@ MallocSettings tuned_malloc_settings() {
 }
 
 bool tune_malloc() {
-  const char* choice = std::getenv("SKIPFRAME_MALLOC");
-  if (choice != nullptr && std::strcmp(choice, "default") == 0) return false;
+  if (environment_variable_is("SKIPFRAME_MALLOC", "default")) return false;
   const MallocSettings settings = tuned_malloc_settings();
   mallopt(M_MMAP_THRESHOLD, static_cast<int>(settings.mmap_threshold_bytes));
   mallopt(M_TRIM_THRESHOLD, static_cast<int>(settings.trim_threshold_bytes > 0x7fffffff ? 0x7fffffff
