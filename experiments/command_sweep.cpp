@@ -1,4 +1,4 @@
-// `skipframe sweep --preset P --out DIR [--only key=value ...] [--jobs N] [--threads N] [--dry-run]
+// `skipframe sweep --preset P --out DIR [--only key=value[,value...] ...] [--jobs N] [--threads N] [--dry-run]
 //  [--slurm [--slurm-opt=OPT ...] [--slurm-no-submit]]`: every (task, method, seed, variant) run of
 // a preset into DIR/<run>/, as child processes of this program (experiments/sweep_runner.h), or as
 // a Slurm job array (experiments/slurm_script.h). Finished runs are skipped and interrupted ones
@@ -146,8 +146,9 @@ void add_sweep_command(CLI::App& app) {
   command->add_option("--preset", args->preset, "Preset name (see `skipframe presets`) or file")->required();
   command->add_option("--out", args->out, "Sweep directory")->required();
   command->add_option("--only", args->only,
-                      "Keep the runs whose setting has this value: key=value, repeatable (task=cartpole-swingup, "
-                      "method=sac, seed=1, variant=K=2, or any dotted key such as env.action_repeat=4)")
+                      "Keep the runs whose setting has this value: key=value, repeatable, all must hold; "
+                      "key=a,b keeps either (task=cartpole-swingup, method=sac,sac_idm, seed=1, variant=K=2, "
+                      "or any dotted key such as env.action_repeat=4)")
       ->allow_extra_args(false);
   command->add_option("--jobs", args->jobs, "Runs at a time (each gets max(1, cores / jobs) threads)")
       ->capture_default_str();

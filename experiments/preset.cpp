@@ -203,6 +203,24 @@ Preset expand_preset(const Config& preset, const std::string& name) {
   return result;
 }
 
+namespace {
+
+// "method=sac,sac_idm" keeps either. The whole value is tried first, so a setting whose own text
+// holds a comma still matches itself.
+bool setting_matches_any(const Config& config, const std::string& key, const std::string& value) {
+  if (setting_equals(config, key, value)) return true;
+  std::size_t start = 0;
+  while (start <= value.size()) {
+    const std::size_t comma = std::min(value.find(',', start), value.size());
+    const std::string alternative = value.substr(start, comma - start);
+    if (!alternative.empty() && setting_equals(config, key, alternative)) return true;
+    start = comma + 1;
+  }
+  return false;
+}
+
+}  // namespace
+
 std::vector<PresetRun> filter_runs(const std::vector<PresetRun>& runs, const std::vector<std::string>& filters) {
   std::vector<PresetRun> kept;
   for (const PresetRun& run : runs) {
@@ -213,7 +231,7 @@ std::vector<PresetRun> filter_runs(const std::vector<PresetRun>& runs, const std
         usage_error("--only '{}' is not key=value (e.g. --only run.task=cheetah-run)", filter);
       }
       const std::string key = filter.substr(0, equals), value = filter.substr(equals + 1);
-      keep = keep && run.config.contains(key) && setting_equals(run.config, key, value);
+      keep = keep && run.config.contains(key) && setting_matches_any(run.config, key, value);
     }
     if (keep) kept.push_back(run);
   }

@@ -51,7 +51,8 @@ Preset load_preset(const std::string& name_or_path);
 Preset expand_preset(const Config& preset, const std::string& name);
 
 // Keeps the runs whose resolved-by-name setting matches every "key=value" filter (e.g.
-// run.task=cheetah-run, run.seed=1); UsageError for a malformed filter.
+// run.task=cheetah-run, run.seed=1); a comma-separated value matches any of its parts
+// (run.method=sac,sac_idm). UsageError for a malformed filter.
 std::vector<PresetRun> filter_runs(const std::vector<PresetRun>& runs, const std::vector<std::string>& filters);
 
 }  // namespace skipframe

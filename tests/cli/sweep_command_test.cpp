@@ -78,6 +78,17 @@ TEST(SweepCommand, OnlyFiltersByAnySettingAndRefusesWhatMatchesNothing) {
   const auto dotted = run_skipframe("sweep --preset fig7 --only env.action_repeat=8 --only run.method=sac_idm --dry-run --out " + out);
   ASSERT_EQ(dotted.exit_status, 0) << dotted.err;
   EXPECT_EQ(count(dotted.out, " train --config "), 3 * 5);
+  const auto either = run_skipframe("sweep --preset smoke --only variant=pixels --only seed=1 --only method=sac,sac_idm --dry-run --out " + out);
+  ASSERT_EQ(either.exit_status, 0) << either.err;
+  EXPECT_EQ(count(either.out, " train --config "), 4);  // 2 methods x 2 tasks
+  EXPECT_EQ(count(either.out, "__sac__pixels__s1  new"), 2) << either.out;
+  EXPECT_EQ(count(either.out, "__sac_idm__pixels__s1  new"), 2) << either.out;
+  const auto one_seed = run_skipframe("sweep --preset fig7 --only run.method=sac_idm --only seed=1 --dry-run --out " + out);
+  const auto two_seeds = run_skipframe("sweep --preset fig7 --only run.method=sac_idm --only seed=1,3 --dry-run --out " + out);
+  ASSERT_EQ(two_seeds.exit_status, 0) << two_seeds.err;
+  EXPECT_GT(count(one_seed.out, " train --config "), 0);
+  EXPECT_EQ(count(two_seeds.out, " train --config "), 2 * count(one_seed.out, " train --config "));
+  EXPECT_EQ(count(two_seeds.out, "__s2  new"), 0);
 
   const auto none = run_skipframe("sweep --preset smoke --only task=walker-walk --dry-run --out " + out);
   EXPECT_EQ(none.exit_status, 2);
