@@ -1,13 +1,13 @@
 #include "agents/gemm_linear.h"
 
-#include "core/environment_switch.h"
-
 #include <ATen/record_function.h>
 #include <torch/autograd.h>
 #include <torch/nn/functional/linear.h>
 
 #include <stdexcept>
 #include <string>
+
+#include "core/environment_switch.h"
 
 // oneDNN's BLAS-like entry point (dnnl.h, stable since oneDNN 1.0): row-major
 // C = alpha op(A) op(B) + beta C, with op(A) M x K and op(B) K x N; lda, ldb and ldc are the row

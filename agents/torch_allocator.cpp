@@ -1,13 +1,13 @@
 #include "agents/torch_allocator.h"
 
-#include "core/environment_switch.h"
-
 #include <c10/core/Allocator.h>
 #include <c10/core/CPUAllocator.h>
 
 #include <cstdint>
 #include <cstdlib>
 #include <new>
+
+#include "core/environment_switch.h"
 
 // Referenced by the linker (CMakeLists.txt: -u skipframe_torch_allocator_anchor) so that this
 // object file, and with it the registrar below, is part of every program that links the torch

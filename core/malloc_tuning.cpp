@@ -1,9 +1,8 @@
 #include "core/malloc_tuning.h"
 
-#include "core/environment_switch.h"
-
 #include <malloc.h>
 
+#include "core/environment_switch.h"
 
 namespace skipframe {
 

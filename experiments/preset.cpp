@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <sstream>
 
 #include <fmt/format.h>
 
@@ -205,34 +206,43 @@ Preset expand_preset(const Config& preset, const std::string& name) {
 
 namespace {
 
-// "method=sac,sac_idm" keeps either. The whole value is tried first, so a setting whose own text
-// holds a comma still matches itself.
-bool setting_matches_any(const Config& config, const std::string& key, const std::string& value) {
-  if (setting_equals(config, key, value)) return true;
-  std::size_t start = 0;
-  while (start <= value.size()) {
-    const std::size_t comma = std::min(value.find(',', start), value.size());
-    const std::string alternative = value.substr(start, comma - start);
-    if (!alternative.empty() && setting_equals(config, key, alternative)) return true;
-    start = comma + 1;
+// One --only filter, split once: "method=sac,sac_idm" keeps either value.
+struct RunFilter {
+  std::string key;
+  std::string value;                      // as given
+  std::vector<std::string> alternatives;  // its comma-separated parts
+};
+
+RunFilter parse_filter(const std::string& filter) {
+  const auto equals = filter.find('=');
+  if (equals == std::string::npos || equals == 0) {
+    usage_error("--only '{}' is not key=value (e.g. --only run.task=cheetah-run)", filter);
   }
-  return false;
+  RunFilter parsed{filter.substr(0, equals), filter.substr(equals + 1), {}};
+  std::istringstream parts(parsed.value);
+  for (std::string part; std::getline(parts, part, ',');) {
+    if (!part.empty()) parsed.alternatives.push_back(part);
+  }
+  return parsed;
+}
+
+// The whole value is tried first, so a setting whose own text holds a comma still matches itself.
+bool run_matches(const Config& config, const RunFilter& filter) {
+  if (!config.contains(filter.key)) return false;
+  if (setting_equals(config, filter.key, filter.value)) return true;
+  return std::any_of(filter.alternatives.begin(), filter.alternatives.end(),
+                     [&](const std::string& alternative) { return setting_equals(config, filter.key, alternative); });
 }
 
 }  // namespace
 
 std::vector<PresetRun> filter_runs(const std::vector<PresetRun>& runs, const std::vector<std::string>& filters) {
+  std::vector<RunFilter> parsed;
+  for (const std::string& filter : filters) parsed.push_back(parse_filter(filter));
   std::vector<PresetRun> kept;
   for (const PresetRun& run : runs) {
-    bool keep = true;
-    for (const std::string& filter : filters) {
-      const auto equals = filter.find('=');
-      if (equals == std::string::npos || equals == 0) {
-        usage_error("--only '{}' is not key=value (e.g. --only run.task=cheetah-run)", filter);
-      }
-      const std::string key = filter.substr(0, equals), value = filter.substr(equals + 1);
-      keep = keep && run.config.contains(key) && setting_matches_any(run.config, key, value);
-    }
+    const bool keep = std::all_of(parsed.begin(), parsed.end(),
+                                  [&](const RunFilter& filter) { return run_matches(run.config, filter); });
     if (keep) kept.push_back(run);
   }
   return kept;
