@@ -11,7 +11,8 @@ namespace skipframe {
 
 struct OperatorTime {
   std::string name;        // the LibTorch operator ("aten::convolution_backward", "aten::add_", ...)
-  std::string input_shapes;  // with by_input_shapes: its inputs' sizes, "[128, 32, 39, 39], []"
+  std::string input_shapes;  // with by_input_shapes: its inputs' sizes, "[128, 32, 39, 39], []";
+                             // empty for ranges that take none (the autograd engine's own)
   std::int64_t calls = 0;
   double self_ms = 0.0;    // time inside the operator less the operators it called
   double total_ms = 0.0;   // time inside the operator, callees included (a call nested in a call of
