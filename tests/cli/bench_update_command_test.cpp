@@ -87,10 +87,10 @@ TEST(BenchUpdateCommand, ProfileListsTheCriticUpdatesOperators) {
       EXPECT_DOUBLE_EQ(row["calls_per_update"].get<double>(), 1.0) << row["input_shapes"];
     }
     if (name.find("convolution") != std::string::npos && name != "aten::convolution_backward") convolution = true;
-    // Operators record their inputs' sizes. The autograd engine's own ranges
-    // ("autograd::engine::evaluate_function: AddBackward0") have none; whether they pass the
-    // 0.05 ms cut depends on the machine's speed, so only operators are held to it.
-    if (name.rfind("aten::", 0) == 0) EXPECT_FALSE(row["input_shapes"].get<std::string>().empty()) << name;
+    // Every row records its inputs' sizes but the autograd engine's own ranges
+    // ("autograd::engine::evaluate_function: AddBackward0"), which take none; whether those pass
+    // the 0.05 ms cut depends on the machine's speed.
+    if (name.rfind("autograd::engine::", 0) != 0) EXPECT_FALSE(row["input_shapes"].get<std::string>().empty()) << name;
   }
   EXPECT_TRUE(convolution);
   EXPECT_TRUE(convolution_gradient);
