@@ -87,6 +87,7 @@ void run_sweep_command(const SweepArgs& args) {
   fmt::print("sweep of preset {}: {} of its {} runs into {} ({} finished earlier), {}; estimated {:.1f} CPU h to go\n",
              preset.name, sweep.size(), preset.runs.size(), args.out, finished,
              args.slurm ? "as a Slurm job array" : fmt::format("{} at a time", args.jobs), remaining_s / 3600);
+  std::fflush(stdout);  // before any child starts: a redirected stdout is block-buffered
 
   if (args.dry_run) {
     for (const SweepRun& run : sweep) {

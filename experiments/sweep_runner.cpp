@@ -173,6 +173,11 @@ SweepOutcome run_sweep(const std::vector<SweepRun>& runs, int jobs, double grace
         progress(run, "FAILED (could not start)");
         continue;
       }
+      // Said when it starts, not only when it ends: a run can take hours, and a sweep's output is
+      // often a file (nohup, a batch job) that would otherwise stay empty until then.
+      fmt::print("started {} ({}); log {}\n", run.plan.run.name,
+                 run.state == RunState::Interrupted ? "resumes from its checkpoint" : "from the start", log.string());
+      std::fflush(stdout);
       children.emplace(pid, Child{index, log, Stopwatch()});
     }
     if (children.empty() && (next >= total || stop_signal() != 0)) break;

@@ -165,16 +165,22 @@ TEST(SweepCommand, SigtermStopsTheChildrenAndTheSweep) {
   // A run long enough to be stopped: states, 200k env steps.
   std::ofstream(dir / "long.toml") << "description = \"long\"\ntasks = [\"cartpole-swingup\"]\nmethods = [\"sac\"]\n"
                                       "[run]\nobs = \"states\"\nenv_steps = 200000\n";
-  // In the background; SIGTERM once the child has started (its log exists), then the sweep's status.
+  // In the background; SIGTERM once the child has started (its log exists), a copy of the sweep's
+  // output as it stood just before, then the sweep's status.
   const std::string log = (dir / "out" / "logs" / "cartpole-swingup__sac__s1.log").string();
   const std::string output = (dir / "sweep_output.txt").string();
   const auto result = run_skipframe(
       "sweep --preset " + (dir / "long.toml").string() + " --out " + (dir / "out").string() + " >" + output +
-      " 2>&1 & p=$!; for i in $(seq 300); do [ -f " + log + " ] && break; sleep 0.2; done; sleep 1; kill -TERM $p; "
+      " 2>&1 & p=$!; for i in $(seq 300); do [ -f " + log + " ] && break; sleep 0.2; done; sleep 1; "
+      "cp " + output + " " + output + ".early; kill -TERM $p; "
       "wait $p; echo \"status $?\" >>" + output + "; cat " + output);
   EXPECT_NE(result.out.find("status 143"), std::string::npos) << result.out << result.err;
   EXPECT_NE(result.out.find("stopped (continues with the next sweep)"), std::string::npos) << result.out;
   EXPECT_FALSE(fs::exists(dir / "out" / "cartpole-swingup__sac__s1" / "summary.json"));
+  // While it runs, its output (a file here) already says what it does and where the run's log is.
+  const std::string early = slurp(output + ".early");
+  EXPECT_NE(early.find("of its 1 runs into " + (dir / "out").string()), std::string::npos) << early;
+  EXPECT_NE(early.find("started cartpole-swingup__sac__s1 (from the start); log " + log), std::string::npos) << early;
 }
 
 TEST(SweepCommand, SlurmNoSubmitWritesAJobArrayWithOneTaskPerRun) {
