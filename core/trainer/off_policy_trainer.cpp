@@ -416,11 +416,12 @@ void OffPolicyTrainer::run_evaluation() {
 
 void OffPolicyTrainer::print_progress() {
   const Counters& c = counters_;
+  progress_rate_.observe(c.env_steps, since_start_.seconds(), c.updates > 0);
   if (since_progress_.seconds() < 10.0) return;
-  const double rate = c.env_steps / wall_seconds();
   fmt::print(stderr, "[{}] env step {}/{} ({:.0f}%) | {:.0f} env steps/s | ETA {} | last eval {:.1f}\n",
-             settings_.task, c.env_steps, settings_.env_steps, 100.0 * c.env_steps / settings_.env_steps, rate,
-             format_duration((settings_.env_steps - c.env_steps) / rate), c.final_eval_return);
+             settings_.task, c.env_steps, settings_.env_steps, 100.0 * c.env_steps / settings_.env_steps,
+             progress_rate_.steps_per_second(), format_duration(progress_rate_.seconds_until(settings_.env_steps)),
+             c.final_eval_return);
   since_progress_.restart();
 }
 
@@ -584,6 +585,8 @@ TrainingSummary OffPolicyTrainer::run() {
   if (options_.resume) restore();
   else start_fresh();
   Counters& c = counters_;
+  progress_rate_ = ProgressRate(c.env_steps);
+  since_start_.restart();
   while (c.env_steps < s.env_steps) {
     agent_step();
     if (pretraining_stopped_) return stop_early();

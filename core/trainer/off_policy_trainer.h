@@ -28,6 +28,7 @@
 #include "agents/relabeler.h"
 #include "buffers/replay_options.h"
 #include "buffers/transition_batch.h"
+#include "core/progress_rate.h"
 #include "core/random_state.h"
 #include "core/stopwatch.h"
 #include "core/trainer/metrics_average.h"
@@ -148,6 +149,8 @@ class OffPolicyTrainer {
 
   TransitionBatch d1_batch_, d2_batch_, extra_batch_;
   Stopwatch wall_, since_progress_, since_log_;
+  Stopwatch since_start_;              // this process's part of the run, for the ETA
+  ProgressRate progress_rate_{0};
 };
 
 }  // namespace skipframe
