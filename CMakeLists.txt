@@ -88,6 +88,10 @@ if(SKIPFRAME_WITH_TORCH)
   target_link_libraries(skipframe_torch PUBLIC skipframe_envs skipframe_buffers ${TORCH_LIBRARIES} ${DNNL_LIBRARY})
   target_compile_definitions(skipframe_torch PUBLIC SKIPFRAME_WITH_TORCH=1)
   target_precompile_headers(skipframe_torch PRIVATE <torch/torch.h>)
+  # The fused Adam pass vectorises its square root only without errno (sqrt of a negative never
+  # happens there: its argument is a sum of squares); its own flags rule out the shared PCH.
+  set_source_files_properties(${CMAKE_SOURCE_DIR}/agents/fused_adam.cpp PROPERTIES
+    COMPILE_OPTIONS "-fno-math-errno" SKIP_PRECOMPILE_HEADERS ON)
   # Pulls agents/torch_allocator.cpp (LibTorch's CPU allocator, registered before main) into every
   # program that links this library, including those that call nothing in it.
   target_link_options(skipframe_torch INTERFACE "LINKER:-u,skipframe_torch_allocator_anchor")

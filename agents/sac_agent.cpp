@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "agents/conv_trunk.h"
+#include "agents/fused_adam.h"
 #include "agents/metrics_collector.h"
 #include "agents/mlp_trunk.h"
 #include "agents/sac_losses.h"
@@ -128,16 +129,16 @@ SacAgent::SacAgent(const AgentContext& context, const SacConfig& config)
   // to the critic. The reference's actor optimizer also lists the tied convs, but they only ever
   // get zero gradients there, so Adam never moves them.
   actor_parameters_ = actor_->parameters();
-  actor_optimizer_ = std::make_unique<torch::optim::Adam>(actor_parameters_, adam(config_.actor_lr, config_.actor_beta));
+  actor_optimizer_ = std::make_unique<FusedAdam>(actor_parameters_, adam(config_.actor_lr, config_.actor_beta));
   critic_optimizer_ =
-      std::make_unique<torch::optim::Adam>(critic_->parameters(), adam(config_.critic_lr, config_.critic_beta));
-  alpha_optimizer_ = std::make_unique<torch::optim::Adam>(std::vector<torch::Tensor>{log_alpha_},
+      std::make_unique<FusedAdam>(critic_->parameters(), adam(config_.critic_lr, config_.critic_beta));
+  alpha_optimizer_ = std::make_unique<FusedAdam>(std::vector<torch::Tensor>{log_alpha_},
                                                           adam(config_.alpha_lr, config_.alpha_beta));
   if (idm_) {
     // Default Adam betas for both, as the reference's encoder_optimizer and decoder_optimizer.
     encoder_optimizer_ =
-        std::make_unique<torch::optim::Adam>(critic_->encoder->parameters(), torch::optim::AdamOptions(config_.encoder_lr));
-    idm_optimizer_ = std::make_unique<torch::optim::Adam>(idm_->parameters(), torch::optim::AdamOptions(config_.idm_lr));
+        std::make_unique<FusedAdam>(critic_->encoder->parameters(), torch::optim::AdamOptions(config_.encoder_lr));
+    idm_optimizer_ = std::make_unique<FusedAdam>(idm_->parameters(), torch::optim::AdamOptions(config_.idm_lr));
     encoder_and_idm_parameters_ = critic_->encoder->parameters();
     for (const auto& p : idm_->parameters()) encoder_and_idm_parameters_.push_back(p);
   }

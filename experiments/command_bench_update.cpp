@@ -17,6 +17,7 @@
 #include <random>
 #include <thread>
 
+#include "agents/adam_backend.h"
 #include "agents/gemm_backend.h"
 #include "agents/operator_profile.h"
 #include "agents/sac_config.h"
@@ -212,6 +213,7 @@ nlohmann::ordered_json run_bench(const BenchUpdateArgs& args) {
   report["threads"] = torch_thread_count();
   report["torch_allocator"] = torch_cpu_allocator_name();
   report["linear_gemm"] = gemm_backend_name();
+  report["adam"] = adam_backend_name();
   report["action_repeat"] = s.action_repeat;
   report["extra_updates"] = s.extra_updates;
   report["agent_steps_timed"] = steps;
