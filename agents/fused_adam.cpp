@@ -28,8 +28,7 @@ bool plain_like(const torch::Tensor& t, const torch::Tensor& param) {
 
 // m <- b1 m + (1 - b1) g;  v <- b2 v + (1 - b2) g²;  p <- p - step_size m / (sqrt(v) / sqrt(bc2) + eps),
 // the order of LibTorch's operations, element by element. Built with -fno-math-errno (CMakeLists.txt)
-// so that the compiler vectorises the square root.
-// Every coefficient is computed in double and rounded once, as LibTorch's scalars are: 1 - 0.999
+// so that the compiler vectorises the square root (sqrtps). Every coefficient is computed in double and rounded once, as LibTorch's scalars are: 1 - 0.999
 // in float would be 1 - float(0.999), 1.3e-5 away from float(1 - 0.999).
 void adam_pass(float* p, const float* g, float* m, float* v, std::int64_t n, double beta1_d, double beta2_d,
                double sqrt_bias_correction2_d, double eps_d, double step_size_d) {
@@ -54,7 +53,8 @@ void adam_pass(float* p, const float* g, float* m, float* v, std::int64_t n, dou
 const char* adam_backend_name() { return fused_enabled() ? "fused" : "torch"; }
 
 torch::Tensor FusedAdam::step(LossClosure closure) {
-  if (!fused_enabled()) return torch::optim::Adam::step(closure);
+  // A closure computes the gradients inside step(): LibTorch's own step runs it, once.
+  if (!fused_enabled() || closure != nullptr) return torch::optim::Adam::step(closure);
   // One parameter it cannot fuse sends the whole step to LibTorch, so that no parameter is ever
   // stepped twice or by two different rules within one call.
   for (auto& group : param_groups_) {
@@ -73,11 +73,6 @@ torch::Tensor FusedAdam::step(LossClosure closure) {
   }
   RECORD_FUNCTION("fused_adam", std::vector<c10::IValue>());
   torch::NoGradGuard no_grad;
-  torch::Tensor loss = {};
-  if (closure != nullptr) {
-    at::AutoGradMode enable_grad(true);
-    loss = closure();
-  }
   for (auto& group : param_groups_) {
     const auto& options = static_cast<const torch::optim::AdamOptions&>(group.options());
     for (torch::Tensor& p : group.params()) {
@@ -106,7 +101,7 @@ torch::Tensor FusedAdam::step(LossClosure closure) {
       }
     }
   }
-  return loss;
+  return {};
 }
 
 }  // namespace skipframe

@@ -11,8 +11,8 @@
 // keyed as LibTorch keys it) and so the same checkpoints, which either class loads. The result
 // equals LibTorch's up to float rounding (LibTorch's vector kernels use fused multiply-adds).
 // Anything the fused pass does not cover (amsgrad, weight decay, non-float32, non-contiguous or
-// non-CPU tensors, sparse gradients) takes LibTorch's own step, as does every parameter when
-// SKIPFRAME_ADAM=torch, which is how the difference is measured.
+// non-CPU tensors, sparse gradients, a closure) takes LibTorch's own step, as does every step
+// when SKIPFRAME_ADAM=torch, which is how the difference is measured.
 #include <torch/optim/adam.h>
 
 #include <vector>

@@ -155,6 +155,27 @@ TEST(FusedAdam, TakesLibTorchsPathForWhatItDoesNotFuse) {
   }
   EXPECT_TRUE(torch::equal(ours[0], theirs[0]));  // the very same code ran
   EXPECT_TRUE(torch::equal(ours64[0], theirs64[0]));
+
+  // A closure that computes the gradients: run once, its loss returned, the step Adam's.
+  std::vector<torch::Tensor> mine{torch::randn({9}).requires_grad_(true)};
+  std::vector<torch::Tensor> yours = copies(mine);
+  FusedAdam with_closure(mine, torch::optim::AdamOptions(1e-2));
+  torch::optim::Adam reference_closure(yours, torch::optim::AdamOptions(1e-2));
+  int calls = 0;
+  const auto loss_of = [&calls](torch::optim::Optimizer& optimizer, const torch::Tensor& p) {
+    return [&calls, &optimizer, p]() {
+      ++calls;
+      optimizer.zero_grad();
+      torch::Tensor loss = (p * p).sum();
+      loss.backward();
+      return loss;
+    };
+  };
+  const torch::Tensor loss = with_closure.step(loss_of(with_closure, mine[0]));
+  reference_closure.step(loss_of(reference_closure, yours[0]));
+  EXPECT_EQ(calls, 2);
+  EXPECT_TRUE(loss.defined());
+  EXPECT_TRUE(torch::equal(mine[0], yours[0]));
 }
 
 // The update writes through raw pointers; autograd still sees each parameter as changed.
