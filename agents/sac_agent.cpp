@@ -132,8 +132,8 @@ SacAgent::SacAgent(const AgentContext& context, const SacConfig& config)
   actor_optimizer_ = std::make_unique<FusedAdam>(actor_parameters_, adam(config_.actor_lr, config_.actor_beta));
   critic_optimizer_ =
       std::make_unique<FusedAdam>(critic_->parameters(), adam(config_.critic_lr, config_.critic_beta));
-  alpha_optimizer_ = std::make_unique<FusedAdam>(std::vector<torch::Tensor>{log_alpha_},
-                                                          adam(config_.alpha_lr, config_.alpha_beta));
+  alpha_optimizer_ =
+      std::make_unique<FusedAdam>(std::vector<torch::Tensor>{log_alpha_}, adam(config_.alpha_lr, config_.alpha_beta));
   if (idm_) {
     // Default Adam betas for both, as the reference's encoder_optimizer and decoder_optimizer.
     encoder_optimizer_ =
