@@ -71,12 +71,13 @@ torch::Tensor FusedAdam::step(LossClosure closure) {
       }
     }
   }
-  RECORD_FUNCTION("fused_adam", std::vector<c10::IValue>());
   torch::NoGradGuard no_grad;
   for (auto& group : param_groups_) {
     const auto& options = static_cast<const torch::optim::AdamOptions&>(group.options());
     for (torch::Tensor& p : group.params()) {
       if (!p.grad().defined()) continue;
+      // A profiler row per parameter step, with its shapes, as an operator's has (bench update --profile).
+      RECORD_FUNCTION("fused_adam", std::vector<c10::IValue>({p, p.grad()}));
       const std::string key = c10::guts::to_string(p.unsafeGetTensorImpl());
       auto found = state_.find(key);
       if (found == state_.end()) {
