@@ -38,6 +38,7 @@ TEST(PresetCatalog, EveryPresetExpandsToItsExpectedRunsAndEveryRunPrepares) {
       {"paper-code", 4 * 3 * 5},         // Exp1's four tasks
       {"paper-code-fig7", 3 * 2 * 3 * 5},
       {"pixels-cartpole", 1 * 3 * 3},   // fig4's methods from pixels on cartpole, 3 seeds
+      {"pixels-cartpole-b32", 1 * 3 * 3},  // the same runs at batch 32
       {"smoke", 2 * 7 * 2},              // every method, two tasks, pixels and states, one seed
       {"states-100k", 6 * 4 * 5},        // fig4's and fig6's methods from states
       {"table1", 3},
@@ -100,6 +101,24 @@ TEST(PresetCatalog, PixelCartpoleRunsAreProbeableAndCheckpointOften) {
   EXPECT_TRUE(sac.prepared.settings.physics);
   EXPECT_EQ(sac.prepared.settings.checkpoint_every, 5000);
   EXPECT_DOUBLE_EQ(agent_double(find_run(runs, "cartpole-swingup__sac_idm__s1"), "idm_lr"), 1e-3);
+}
+
+TEST(PresetCatalog, PixelCartpoleAtBatch32ChangesOnlyTheBatch) {
+  const std::vector<PlannedRun> paper = plan_runs(load_preset("pixels-cartpole").runs, nullptr);
+  const std::vector<PlannedRun> small = plan_runs(load_preset("pixels-cartpole-b32").runs, nullptr);
+  ASSERT_EQ(small.size(), paper.size());
+  for (const PlannedRun& run : small) {
+    SCOPED_TRACE(run.run.name);
+    const PlannedRun& same = find_run(paper, run.run.name);  // the same run names, so the same directories
+    EXPECT_EQ(run.prepared.settings.batch_size, 32);
+    EXPECT_EQ(same.prepared.settings.batch_size, 128);
+    EXPECT_EQ(run.prepared.settings.obs, same.prepared.settings.obs);
+    EXPECT_EQ(run.prepared.settings.action_repeat, same.prepared.settings.action_repeat);
+    EXPECT_EQ(run.prepared.settings.env_steps, same.prepared.settings.env_steps);
+    EXPECT_EQ(run.prepared.settings.skipped_frames, same.prepared.settings.skipped_frames);
+    EXPECT_EQ(run.prepared.settings.checkpoint_every, same.prepared.settings.checkpoint_every);
+    EXPECT_EQ(run.prepared.settings.probe_samples, same.prepared.settings.probe_samples);
+  }
 }
 
 TEST(PresetCatalog, AFolderNamedAfterAPresetIsNotTakenForIt) {
