@@ -112,12 +112,10 @@ TEST(PresetCatalog, PixelCartpoleAtBatch32ChangesOnlyTheBatch) {
     const PlannedRun& same = find_run(paper, run.run.name);  // the same run names, so the same directories
     EXPECT_EQ(run.prepared.settings.batch_size, 32);
     EXPECT_EQ(same.prepared.settings.batch_size, 128);
-    EXPECT_EQ(run.prepared.settings.obs, same.prepared.settings.obs);
-    EXPECT_EQ(run.prepared.settings.action_repeat, same.prepared.settings.action_repeat);
-    EXPECT_EQ(run.prepared.settings.env_steps, same.prepared.settings.env_steps);
-    EXPECT_EQ(run.prepared.settings.skipped_frames, same.prepared.settings.skipped_frames);
-    EXPECT_EQ(run.prepared.settings.checkpoint_every, same.prepared.settings.checkpoint_every);
-    EXPECT_EQ(run.prepared.settings.probe_samples, same.prepared.settings.probe_samples);
+    // Every resolved key but the batch is the paper preset's.
+    Config with_paper_batch = run.prepared.config;
+    with_paper_batch.set_int("train.batch_size", 128);
+    EXPECT_EQ(with_paper_batch.to_toml(), same.prepared.config.to_toml());
   }
 }
 
