@@ -15,6 +15,18 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 option(SKIPFRAME_WITH_TORCH "Build the agents, the trainer and the commands that need LibTorch" ON)
 
+# An AddressSanitizer build (docs/architecture.md, "Sanitizer builds"): -DSKIPFRAME_SANITIZE=address
+# instruments every target of this project; the Debian libraries stay as they are.
+set(SKIPFRAME_SANITIZE "" CACHE STRING "Sanitizer to build with: address (empty: none)")
+if(SKIPFRAME_SANITIZE)
+  if(NOT SKIPFRAME_SANITIZE STREQUAL "address")
+    message(FATAL_ERROR "SKIPFRAME_SANITIZE=${SKIPFRAME_SANITIZE} is not a sanitizer this build knows; "
+                        "allowed: address (or empty for none)")
+  endif()
+  add_compile_options(-fsanitize=${SKIPFRAME_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${SKIPFRAME_SANITIZE})
+endif()
+
 # Debian's mujocoConfig.cmake names qhull's include folder, which libmujoco-dev does not pull in;
 # the library and its header are all we need.
 find_library(MUJOCO_LIBRARY NAMES mujoco REQUIRED)
