@@ -30,6 +30,11 @@ TEST(TorchAllocator, AlignsEveryBufferTo64Bytes) {
 }
 
 TEST(TorchAllocator, ReusesAFreedLargeBufferForTheSameSize) {
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer's malloc holds freed blocks in quarantine so that a use after free is caught:
+  // with it, no allocator reuses a block at once (docs/architecture.md, "Sanitizer builds").
+  GTEST_SKIP() << "AddressSanitizer build: freed blocks are quarantined, not reused";
+#endif
   // An augmented batch pair at batch 128: 2 x 128 x 9 x 84 x 84 floats, 65 MB.
   const std::vector<std::int64_t> shape = {256, 9, 84, 84};
   const void* first = nullptr;
