@@ -83,7 +83,9 @@ void add_presets_command(CLI::App& app) {
       "  env(K) = K x physics + R x render; R = frames rendered per agent step: K for methods that learn\n"
       "  from skipped frames, 1 for the others, 0 from states; render scales with (render_size/100)^2.\n"
       "  work = (batch/128) x (image_size/84)^2 x (conv_filters/32)^2 from pixels, (batch/128) x (hidden_dim/1024)^2\n"
-      "  from states. step_ms: one agent step after the seed phase at M = 1, batch 128, hidden 1024.\n"
+      "  from states, against the sizes the table was measured at (its [measurement] batch, image_size,\n"
+      "  conv_filters, hidden_dim; these by default). step_ms: one agent step after the seed phase at M = 1.\n"
+      "A table for this machine: `skipframe bench costs --out FILE`, then --costs FILE.\n"
       "GiB/run: the replay store when full (measured zstd bytes per frame) plus 1.5 GiB of process.");
   auto args = std::make_shared<PresetsArgs>();
   command->add_flag("--json", args->json, "Print one JSON object");

@@ -48,6 +48,14 @@ CostTable load_cost_table(const std::filesystem::path& file) {
   table.machine = config.get_string("measurement.machine", "");
   table.date = config.get_string("measurement.date", "");
   table.threads = static_cast<int>(config.get_int("measurement.threads", 1));
+  const MeasuredSizes defaults;
+  auto size = [&](const std::string& key, double fallback) {
+    return config.contains(key) ? positive(config, key, file) : fallback;
+  };
+  table.sizes.batch = size("measurement.batch", defaults.batch);
+  table.sizes.image_size = size("measurement.image_size", defaults.image_size);
+  table.sizes.conv_filters = size("measurement.conv_filters", defaults.conv_filters);
+  table.sizes.hidden_dim = size("measurement.hidden_dim", defaults.hidden_dim);
   std::vector<std::string> tasks;
   for (const std::string& key : config.keys()) {
     if (key.rfind("task.", 0) != 0) continue;
@@ -81,10 +89,12 @@ RunCost estimate_run_cost(const TrainerSettings& s, const Config& config, const 
     usage_error("{} has no measured cost for method {} from {} (add update.{}.step_ms.{})", table.file.string(),
                 s.method, s.obs, s.obs, s.method);
   }
-  const double batch = s.batch_size / 128.0;
-  const double work = pixels ? batch * ratio_squared(config.get_double("agent.image_size", 84), 84) *
-                                   ratio_squared(config.get_double("agent.conv_filters", 32), 32)
-                             : batch * ratio_squared(config.get_double("agent.hidden_dim", 1024), 1024);
+  const MeasuredSizes& measured = table.sizes;
+  const double batch = s.batch_size / measured.batch;
+  const double work =
+      pixels ? batch * ratio_squared(config.get_double("agent.image_size", 84), measured.image_size) *
+                   ratio_squared(config.get_double("agent.conv_filters", 32), measured.conv_filters)
+             : batch * ratio_squared(config.get_double("agent.hidden_dim", 1024), measured.hidden_dim);
 
   const int k = s.action_repeat;
   const int episode = spec.episode_steps;

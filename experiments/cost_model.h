@@ -13,8 +13,9 @@
 // of the run's render quality, and `work` the update's size relative to the measured one:
 //   pixels  (batch / 128) x (image_size / 84)^2 x (conv_filters / 32)^2   (the convolutions)
 //   states  (batch / 128) x (hidden_dim / 1024)^2                           (the MLPs)
-// step_ms is a whole agent step after the seed phase at M = 1, batch 128, hidden 1024 (acting and
-// sampling included). Replay insertion (compression) is left out: microseconds per frame against
+// with 128, 84, 32 and 1024 the sizes the table was measured at (its [measurement] batch,
+// image_size, conv_filters, hidden_dim; these by default). step_ms is a whole agent step after the
+// seed phase at M = 1 (acting and sampling included). Replay insertion (compression) is left out: microseconds per frame against
 // milliseconds of rendering.
 #include <cstdint>
 #include <filesystem>
@@ -41,10 +42,17 @@ struct ObsCost {
   double idm_fit_ms = 0.0;                 // one IDM pre-training step
 };
 
+// The sizes the update costs were measured at ([measurement]: batch, image_size, conv_filters,
+// hidden_dim); a run's `work` is its own sizes relative to these.
+struct MeasuredSizes {
+  double batch = 128, image_size = 84, conv_filters = 32, hidden_dim = 1024;
+};
+
 struct CostTable {
   std::filesystem::path file;
   std::string machine, date;
   int threads = 1;
+  MeasuredSizes sizes;
   std::map<std::string, TaskCost> tasks;
   ObsCost pixels, states;
 };

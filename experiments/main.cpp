@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   skipframe::add_bench_env_command(*bench);
   skipframe::add_bench_buffer_command(*bench);
   skipframe::add_bench_update_command(*bench);
+  skipframe::add_bench_costs_command(*bench);
 
   try {
     app.parse(argc, argv);
