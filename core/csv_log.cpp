@@ -4,6 +4,7 @@
 #include <fmt/ranges.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -49,6 +50,21 @@ CsvLog::CsvLog(const std::filesystem::path& path, std::vector<std::string> colum
   write_file_atomically(path_, kept);
   file_ = std::fopen(path_.c_str(), "a");
   if (file_ == nullptr) usage_error("cannot append to {}", path_.string());
+}
+
+std::size_t csv_rows_up_to(const std::filesystem::path& path, double limit) {
+  std::ifstream in(path);
+  std::string line;
+  if (!std::getline(in, line)) return 0;  // no header
+  std::size_t rows = 0;
+  while (std::getline(in, line)) {
+    if (in.eof()) break;  // a last line without newline was cut short by a kill
+    char* end = nullptr;
+    const double first = std::strtod(line.c_str(), &end);
+    if (end == line.c_str() || first > limit) break;
+    ++rows;
+  }
+  return rows;
 }
 
 CsvLog::~CsvLog() {

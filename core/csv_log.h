@@ -31,4 +31,9 @@ class CsvLog {
   std::size_t rows_ = 0;
 };
 
+// How many complete data rows, from the top of the CSV at `path`, have a first value of at most
+// `limit` (0 for a missing file): the rows a log keeps when a run resumes from the checkpoint at
+// env step `limit`.
+std::size_t csv_rows_up_to(const std::filesystem::path& path, double limit);
+
 }  // namespace skipframe

@@ -9,7 +9,10 @@
 //   env share    the same over rows inside the seed phase, which only act at random, step and render
 //   update share s/iteration - env share
 // Evaluations that fall between measured rows are counted in; the table1 preset evaluates no
-// episode so that they cannot.
+// episode so that they cannot. Where the run has a timing.csv (core/trainer/phase_times.h), the
+// shares come from it instead, over the same rows: env + render = its env and store phases,
+// updates = act and update, other = evaluation, probe, checkpoints and logging.
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -22,6 +25,10 @@ struct RunCostMeasurement {
   double iterations = 0;           // agent steps measured after the seed phase
   double iteration_s = 0.0;        // wall seconds per iteration
   double env_s = 0.0;              // of which env + render (from the seed phase); NaN when not measured
+  // From timing.csv, per iteration over the rows it covers (NaN without one): env and store; act
+  // and update; the rest (evaluation, probe, checkpoints, logging).
+  double timed_iterations = 0;
+  double timed_env_s = std::nan(""), timed_update_s = std::nan(""), timed_other_s = std::nan("");
 };
 
 // One measurement per run directory under `paths` (UsageError when a run has too few rows).

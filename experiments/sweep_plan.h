@@ -2,8 +2,8 @@
 // Where a sweep's runs live and what starting each one means. A sweep over DIR keeps
 //   DIR/sweep.toml           the preset it runs (checked when the sweep runs again)
 //   DIR/configs/<run>.toml   each run's resolved settings, what `train --config` starts from
-//   DIR/<run>/               each run's directory (config.toml, eval.csv, train.csv, summary.json,
-//                            log.txt: the child's stdout and stderr)
+//   DIR/<run>/               each run's directory (config.toml, eval.csv, train.csv, timing.csv,
+//                            summary.json, log.txt: the child's stdout and stderr)
 //   DIR/logs/<run>.log       a fresh run's output while it runs: `train --out` wants an empty
 //                            directory, so the log moves into DIR/<run>/log.txt when it ends
 // A run is finished when DIR/<run>/summary.json exists (skipped), interrupted when

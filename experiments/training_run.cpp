@@ -120,7 +120,7 @@ TrainingSummary resume_run(const PreparedRun& run, const std::filesystem::path& 
   if (!options.resume) {
     fmt::print(stderr, "{} has no checkpoint yet: starting the run again from scratch\n", dir.string());
     remove_checkpoint_temporaries(dir);
-    for (const char* name : {"eval.csv", "train.csv", "videos"}) std::filesystem::remove_all(dir / name);
+    for (const char* name : {"eval.csv", "train.csv", "timing.csv", "videos"}) std::filesystem::remove_all(dir / name);
   }
   OffPolicyTrainer trainer(settings, *method.agent, *method.relabeler, dir, options);
   return trainer.run();

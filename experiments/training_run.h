@@ -30,9 +30,9 @@ TrainingSummary execute_run(const PreparedRun& run, const std::filesystem::path&
 
 // Continues the run in DIR (`run` prepared from DIR/config.toml) from its checkpoint to the end,
 // exactly as the uninterrupted run would have gone on. Without a checkpoint (killed before its
-// first) the run starts again from scratch: eval.csv, train.csv and videos/ are removed first. A
-// checkpoint that is incomplete, corrupt or of other settings is a UsageError, and DIR is left
-// as it was. Finished runs (summary.json) are the caller's to recognise.
+// first) the run starts again from scratch: eval.csv, train.csv, timing.csv and videos/ are
+// removed first. A checkpoint that is incomplete, corrupt or of other settings is a UsageError,
+// and DIR is left as it was. Finished runs (summary.json) are the caller's to recognise.
 TrainingSummary resume_run(const PreparedRun& run, const std::filesystem::path& dir);
 
 }  // namespace skipframe

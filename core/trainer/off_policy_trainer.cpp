@@ -239,6 +239,7 @@ void OffPolicyTrainer::start_fresh() {
   const TrainerSettings& s = settings_;
   eval_log_ = std::make_unique<CsvLog>(run_dir_ / "eval.csv", kEvalColumns);
   train_log_ = std::make_unique<CsvLog>(run_dir_ / "train.csv", train_columns());
+  timing_log_ = std::make_unique<CsvLog>(run_dir_ / "timing.csv", PhaseTimes::columns());
   counters_ = Counters{};
   counters_.best_eval_return = -std::numeric_limits<double>::infinity();
   counters_.next_log = s.log_every;
@@ -252,14 +253,24 @@ void OffPolicyTrainer::start_fresh() {
 void OffPolicyTrainer::agent_step() {
   const TrainerSettings& s = settings_;
   const bool seeding = counters_.agent_steps < s.seed_agent_steps;
-  const std::vector<double> action = seeding ? uniform_random_action(env_->spec(), seed_actions_)
-                                             : agent_.act(stacker_->observation(), ActMode::Sample);
+  std::vector<double> action;
+  if (seeding) {
+    action = uniform_random_action(env_->spec(), seed_actions_);
+  } else {
+    const ScopedPhaseTime time(phase_times_, TrainPhase::Act);
+    action = agent_.act(stacker_->observation(), ActMode::Sample);
+  }
   // Methods that never read D2 render only the decision frames: plain SAC does not pay K renders.
+  Stopwatch env_watch;
   const AgentStep step =
       repeat_->step(action, store_->options().store_skipped_frames ? FrameRendering::All : FrameRendering::LastOnly);
+  phase_times_.add(TrainPhase::Env, env_watch.seconds());
   episode_actions_.push_back(action);
   env_state_ = step.final_frame().state;
-  store_->add_agent_step(step);
+  {
+    const ScopedPhaseTime time(phase_times_, TrainPhase::Store);
+    store_->add_agent_step(step);
+  }
   counters_.env_steps += static_cast<std::int64_t>(step.frames.size());
   ++counters_.agent_steps;
   counters_.episode_return += step.reward;
@@ -278,6 +289,7 @@ void OffPolicyTrainer::agent_step() {
 
 void OffPolicyTrainer::update() {
   const TrainerSettings& s = settings_;
+  const ScopedPhaseTime time(phase_times_, TrainPhase::Update);
   store_->sample_d1(s.batch_size, sampler_, d1_batch_);
   metrics_.add(agent_.update(d1_batch_, counters_.agent_steps));
   ++counters_.updates;
@@ -313,6 +325,7 @@ TrainingSummary OffPolicyTrainer::stop_early() {
 }
 
 void OffPolicyTrainer::pretrain_inverse_dynamics() {
+  const ScopedPhaseTime time(phase_times_, TrainPhase::IdmPretrain);
   for (int i = 0; i < settings_.idm_pretrain_steps; ++i) {
     // Pre-training is not checkpointed mid-way: a stop abandons it (the resume redoes it).
     if (stop_signal() != 0) {
@@ -344,6 +357,8 @@ void OffPolicyTrainer::write_train_row() {
   probe_row_.clear();
   train_log_->write(row);
   c.train_rows = train_log_->rows();
+  timing_log_->write(phase_times_.row(static_cast<double>(c.env_steps), seconds));
+  phase_times_.clear();
   metrics_.clear();
   c.returns_since_log = 0.0;
   c.episodes_since_log = 0;
@@ -354,6 +369,7 @@ void OffPolicyTrainer::write_train_row() {
 void OffPolicyTrainer::run_probe() {
   const TrainerSettings& s = settings_;
   if (s.probe_samples < 1 || !probe_unavailable_reason(*store_).empty()) return;
+  const ScopedPhaseTime time(phase_times_, TrainPhase::Probe);
   if (!probe_env_) probe_env_ = make_env(s.task, env_options_for(s));
   ProbeOptions options;
   options.samples = s.probe_samples;
@@ -380,6 +396,7 @@ void OffPolicyTrainer::run_probe() {
 void OffPolicyTrainer::run_evaluation() {
   const TrainerSettings& s = settings_;
   Counters& c = counters_;
+  const ScopedPhaseTime time(phase_times_, TrainPhase::Eval);
   std::unique_ptr<VideoWriter> video;
   FrameRecorder record;
   std::filesystem::path video_path;
@@ -426,6 +443,7 @@ void OffPolicyTrainer::print_progress() {
 }
 
 void OffPolicyTrainer::save_checkpoint() {
+  const ScopedPhaseTime time(phase_times_, TrainPhase::Checkpoint);
   const Stopwatch timer;
   Counters& c = counters_;
   c.wall_before = wall_seconds();
@@ -555,6 +573,11 @@ void OffPolicyTrainer::restore() {
   }
   eval_log_ = std::make_unique<CsvLog>(run_dir_ / "eval.csv", kEvalColumns, true, c.eval_rows);
   train_log_ = std::make_unique<CsvLog>(run_dir_ / "train.csv", train_columns(), true, c.train_rows);
+  // A run begun before timing.csv existed starts one here; otherwise its rows up to the checkpoint stay.
+  const std::filesystem::path timing = run_dir_ / "timing.csv";
+  timing_log_ = std::filesystem::exists(timing)
+                    ? std::make_unique<CsvLog>(timing, PhaseTimes::columns(), true, csv_rows_up_to(timing, c.env_steps))
+                    : std::make_unique<CsvLog>(timing, PhaseTimes::columns());
   counters_ = c;
   checkpointed_env_steps_ = c.env_steps;
   wall_.restart();

@@ -17,6 +17,9 @@
 // the episode's reset and the episode's actions, and a resume replays them on the physics (cheap,
 // no rendering) and checks that it reached the saved state bit for bit. docs/architecture.md,
 // "Checkpoints and resume", has the format.
+//
+// Beside train.csv, timing.csv splits the wall time of each of its intervals into the loop's
+// phases (core/trainer/phase_times.h).
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -32,6 +35,7 @@
 #include "core/random_state.h"
 #include "core/stopwatch.h"
 #include "core/trainer/metrics_average.h"
+#include "core/trainer/phase_times.h"
 #include "core/trainer/trainer_settings.h"
 #include "envs/dmc_env.h"
 
@@ -131,6 +135,8 @@ class OffPolicyTrainer {
   bool uses_skipped_ = false;
   std::unique_ptr<ReplayStore> store_;
   std::unique_ptr<CsvLog> eval_log_, train_log_;
+  std::unique_ptr<CsvLog> timing_log_;  // timing.csv: phase_times_, one row per train.csv row
+  PhaseTimes phase_times_;
   std::unique_ptr<ObservationStacker> stacker_;
   std::unique_ptr<VideoEncoder> video_encoder_;  // run.video only
 

@@ -212,7 +212,8 @@ TEST(SweepCommand, SlurmNoSubmitWritesAJobArrayWithOneTaskPerRun) {
 
 TEST(ReportCommand, CostTableFromTrainCsv) {
   const fs::path dir = fs::path(fresh_temp_dir("report_cost"));
-  for (const auto& [method, step_s] : std::vector<std::pair<std::string, double>>{{"sac", 1.0}, {"sac_idm", 1.5}}) {
+  for (const auto& [method, step_s] :
+       std::vector<std::pair<std::string, double>>{{"sac", 1.0}, {"sac_idm", 1.5}, {"sac_avg", 1.0}}) {
     const fs::path run = dir / method;
     fs::create_directories(run);
     std::ofstream(run / "config.toml") << "[run]\ntask = \"cheetah-run\"\nmethod = \"" << method
@@ -223,11 +224,22 @@ TEST(ReportCommand, CostTableFromTrainCsv) {
     std::ofstream csv(run / "train.csv");
     csv << "env_step,agent_step,wall_s\n400,100,10\n800,200,20\n1200,300,500\n";
     for (int row = 4; row <= 6; ++row) csv << row * 400 << "," << row * 100 << "," << 500 + (row - 3) * 100 * step_s << "\n";
+    if (method != "sac_avg") continue;
+    // sac_avg's timing.csv splits each 100-iteration row's 100 s: 12 env + store, 80 act + update,
+    // 8 evaluation and the rest. Its seed-phase and pre-training rows are not counted.
+    std::ofstream timing(run / "timing.csv");
+    timing << "env_step,act_s,env_s,store_s,update_s,idm_pretrain_s,probe_s,eval_s,checkpoint_s,other_s\n"
+              "400,0,9,1,0,0,0,0,0,0\n800,0,9,1,0,0,0,0,0,0\n1200,1,9,1,400,60,0,0,0,9\n";
+    for (int row = 4; row <= 6; ++row) timing << row * 400 << ",3,10,2,77,0,1,5,1.5,0.5\n";
   }
   const auto result = run_skipframe("report " + dir.string() + " --cost --markdown");
   ASSERT_EQ(result.exit_status, 0) << result.err;
   // 1 s per iteration = 27.8 h per 1e5; env 0.1 s = 2.8 h; updates 25.0 h.
-  EXPECT_NE(result.out.find("| cheetah-run | pixels | sac     |       1 |        300 |       1000.0 |                 27.8 |            2.8 |      25.0 |  1.00x |"),
+  EXPECT_NE(result.out.find("| cheetah-run | pixels | sac     |       1 |        300 |       1000.0 |                 27.8 |            2.8 |      25.0 |       - |  1.00x |"),
+            std::string::npos)
+      << result.out;
+  // From timing.csv: 0.12 s env + store = 3.3 h, 0.80 s act + update = 22.2 h, 0.08 s other = 2.2 h.
+  EXPECT_NE(result.out.find("| cheetah-run | pixels | sac_avg |       1 |        300 |       1000.0 |                 27.8 |            3.3 |      22.2 |     2.2 |  1.00x |"),
             std::string::npos)
       << result.out;
   EXPECT_NE(result.out.find("| sac_idm |"), std::string::npos);

@@ -190,6 +190,8 @@ void check_killed_and_resumed(const std::string& name, const Config& config, int
   const Table reference_train = read_csv(reference / "train.csv"), resumed_train = read_csv(resumed / "train.csv");
   EXPECT_EQ(column(resumed_train, "env_step"), column(reference_train, "env_step"));
   EXPECT_EQ(without(resumed_train, {"wall_s", "env_steps_per_s"}), without(reference_train, {"wall_s", "env_steps_per_s"}));
+  // timing.csv's rows stay one per train.csv row through every kill (its seconds differ, of course).
+  EXPECT_EQ(column(read_csv(resumed / "timing.csv"), "env_step"), column(resumed_train, "env_step"));
   EXPECT_TRUE(fs::exists(resumed / "summary.json"));
   EXPECT_TRUE(fs::is_directory(resumed / "checkpoint"));
   for (const auto& entry : fs::directory_iterator(resumed)) {
@@ -226,12 +228,20 @@ TEST(CheckpointResume, StopSignalCheckpointsAndTheResumeEndsLikeTheUninterrupted
   ASSERT_TRUE(find_checkpoint(stopped).has_value()) << log;
   EXPECT_FALSE(fs::exists(stopped / "summary.json"));
 
+  // As if the run had been started by a build that wrote no timing.csv: the resume starts one.
+  fs::remove(stopped / "timing.csv");
   std::string resume_log;
   ASSERT_EQ(run_to_end(spawn_skipframe({"train", "--resume", stopped.string()}), resume_log), 0) << resume_log;
   EXPECT_EQ(resume_log.find("from scratch"), std::string::npos) << resume_log;
   EXPECT_EQ(without(read_csv(stopped / "eval.csv"), {"wall_s"}), without(read_csv(reference / "eval.csv"), {"wall_s"}));
   EXPECT_EQ(without(read_csv(stopped / "train.csv"), {"wall_s", "env_steps_per_s"}),
             without(read_csv(reference / "train.csv"), {"wall_s", "env_steps_per_s"}));
+  // Its rows are the train.csv rows written after the resume: the last ones.
+  const std::vector<std::string> train_steps = column(read_csv(stopped / "train.csv"), "env_step");
+  const std::vector<std::string> timed_steps = column(read_csv(stopped / "timing.csv"), "env_step");
+  ASSERT_FALSE(timed_steps.empty());
+  ASSERT_LT(timed_steps.size(), train_steps.size());
+  EXPECT_TRUE(std::equal(timed_steps.begin(), timed_steps.end(), train_steps.end() - static_cast<long>(timed_steps.size())));
   EXPECT_TRUE(fs::exists(stopped / "summary.json"));
   fs::remove_all(scratch);
 }

@@ -56,6 +56,35 @@ TEST_P(EveryMethod, ShortPixelRunWritesValidLogs) {
   const bool has_idm = spec.relabeler == "idm" || spec.relabeler == "idm_aux";
   EXPECT_EQ(last[column("idm_loss")] != "nan", has_idm);
 
+  // timing.csv: one row per train.csv row, the interval's seconds by phase (core/trainer/phase_times.h).
+  const auto timing = read_csv(dir / "timing.csv");
+  ASSERT_EQ(timing.size(), train.size());
+  const auto& timing_header = timing[0];
+  const auto seconds = [&](std::size_t row, const std::string& name) {
+    return std::stod(timing[row][testing::column_index(timing_header, name)]);
+  };
+  for (std::size_t row = 1; row < timing.size(); ++row) {
+    EXPECT_EQ(timing[row][0], train[row][0]) << "row " << row;  // the same env steps
+    for (std::size_t col = 1; col < timing_header.size(); ++col) EXPECT_GE(std::stod(timing[row][col]), 0.0);
+    EXPECT_GT(seconds(row, "env_s"), 0.0) << "row " << row;
+    EXPECT_GT(seconds(row, "store_s"), 0.0) << "row " << row;
+  }
+  // Env steps 0-100 are seed steps (16 x K = 128): random actions, no update; the evaluation at
+  // env step 0 falls in them, the one at 200 in the row after it.
+  EXPECT_EQ(seconds(1, "act_s"), 0.0);
+  EXPECT_EQ(seconds(1, "update_s"), 0.0);
+  EXPECT_GT(seconds(1, "eval_s"), 0.0);
+  EXPECT_EQ(seconds(2, "eval_s"), 0.0);
+  EXPECT_GT(seconds(3, "eval_s"), 0.0);
+  for (std::size_t row = 3; row < timing.size(); ++row) {
+    EXPECT_GT(seconds(row, "act_s"), 0.0) << "row " << row;
+    EXPECT_GT(seconds(row, "update_s"), 0.0) << "row " << row;
+    EXPECT_EQ(seconds(row, "idm_pretrain_s"), 0.0) << "row " << row;
+  }
+  // The IDM is pre-trained when the seed steps end, inside the row that spans env step 128.
+  EXPECT_EQ(seconds(2, "idm_pretrain_s") > 0.0, has_idm);
+  EXPECT_EQ(seconds(1, "idm_pretrain_s"), 0.0);
+
   const auto summary_json = nlohmann::json::parse(slurp(dir / "summary.json"));
   EXPECT_EQ(summary_json["env_steps"], 400);
   EXPECT_EQ(summary_json["method"], GetParam());
