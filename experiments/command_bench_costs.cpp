@@ -39,7 +39,8 @@ std::string command_line(const BenchCostsArgs& args) {
 void print_ratio(const std::string& what, double measured, double base, bool rate) {
   // Rates (frames/s) and costs (ms) both as "how much slower this machine is".
   const double slower = rate ? base / measured : measured / base;
-  fmt::print("  {:<34} {:>10.4g} (base {:>10.4g}): {:.2f}x the base's time\n", what, measured, base, slower);
+  auto number = [](double value) { return value >= 1000 ? fmt::format("{:.0f}", value) : fmt::format("{:.4g}", value); };
+  fmt::print("  {:<38} {:>8} (base {:>8}): {:.2f}x the base's time\n", what, number(measured), number(base), slower);
 }
 
 void run_bench_costs(const BenchCostsArgs& args) {
