@@ -2,26 +2,20 @@
 
 #include <sys/resource.h>
 
-#include <fstream>
 #include <sstream>
 #include <string>
+
+#include "core/proc_field.h"
 
 namespace skipframe {
 namespace {
 
 // The value of a "Key:   123 kB" line, in bytes; -1 when the file or key is missing.
 std::int64_t read_kib_field(const char* path, const std::string& key) {
-  std::ifstream file(path);
-  std::string line;
-  while (std::getline(file, line)) {
-    if (line.compare(0, key.size(), key) == 0 && line.size() > key.size() && line[key.size()] == ':') {
-      std::istringstream fields(line.substr(key.size() + 1));
-      std::int64_t kib = -1;
-      fields >> kib;
-      return kib < 0 ? -1 : kib * 1024;
-    }
-  }
-  return -1;
+  std::istringstream fields(proc_field(path, key));
+  std::int64_t kib = -1;
+  fields >> kib;
+  return kib < 0 ? -1 : kib * 1024;
 }
 
 }  // namespace

@@ -53,5 +53,15 @@ TEST(CsvLog, ResumeKeepsCheckpointedRowsAndDropsTheRest) {
   EXPECT_THROW(CsvLog(path, {"a", "c"}, true, 1), UsageError);   // another header
 }
 
+TEST(CsvRowsUpTo, CountsTheLeadingRowsAtOrBelowTheLimit) {
+  const auto path = fresh_file("rows_up_to");
+  std::ofstream(path) << "env_step,x\n100,1\n200,2\n300,3\n400,";  // the last line cut by a kill
+  EXPECT_EQ(csv_rows_up_to(path, 200), 2u);
+  EXPECT_EQ(csv_rows_up_to(path, 250), 2u);
+  EXPECT_EQ(csv_rows_up_to(path, 50), 0u);
+  EXPECT_EQ(csv_rows_up_to(path, 1e9), 3u);  // not the unterminated line
+  EXPECT_EQ(csv_rows_up_to(fresh_file("rows_up_to_missing"), 1e9), 0u);
+}
+
 }  // namespace
 }  // namespace skipframe
