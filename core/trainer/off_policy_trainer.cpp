@@ -261,7 +261,7 @@ void OffPolicyTrainer::agent_step() {
     action = agent_.act(stacker_->observation(), ActMode::Sample);
   }
   // Methods that never read D2 render only the decision frames: plain SAC does not pay K renders.
-  Stopwatch env_watch;
+  const Stopwatch env_watch;
   const AgentStep step =
       repeat_->step(action, store_->options().store_skipped_frames ? FrameRendering::All : FrameRendering::LastOnly);
   phase_times_.add(TrainPhase::Env, env_watch.seconds());
