@@ -82,7 +82,7 @@ void run_sweep_command(const SweepArgs& args) {
   double remaining_s = 0.0;
   for (const SweepRun& run : sweep) {
     if (run.state == RunState::Finished) ++finished;
-    else remaining_s += run.plan.cost->total_s();
+    else remaining_s += run.cost_to_go.total_s();
   }
   fmt::print("sweep of preset {}: {} of its {} runs into {} ({} finished earlier), {}; estimated {:.1f} CPU h to go\n",
              preset.name, sweep.size(), preset.runs.size(), args.out, finished,
@@ -91,8 +91,13 @@ void run_sweep_command(const SweepArgs& args) {
 
   if (args.dry_run) {
     for (const SweepRun& run : sweep) {
-      fmt::print("{}  {}  {} thread(s), est. {}\n  {}\n", run.plan.run.name, to_string(run.state),
-                 run.plan.prepared.settings.threads, hours_text(run.plan.cost->total_s()),
+      const std::string estimate =
+          run.state == RunState::Interrupted
+              ? fmt::format("est. {} to go of {} (checkpoint at env step {})", hours_text(run.cost_to_go.total_s()),
+                            hours_text(run.plan.cost->total_s()), run.checkpoint_env_step)
+              : fmt::format("est. {}", hours_text(run.plan.cost->total_s()));
+      fmt::print("{}  {}  {} thread(s), {}\n  {}\n", run.plan.run.name, to_string(run.state),
+                 run.plan.prepared.settings.threads, estimate,
                  run.state == RunState::Finished ? "(skipped)" : shell_line(run.argv));
     }
     return;

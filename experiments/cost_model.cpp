@@ -1,5 +1,6 @@
 #include "experiments/cost_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -135,6 +136,23 @@ RunCost estimate_run_cost(const TrainerSettings& s, const Config& config, const 
                                     : 4.0 * spec.state_dim;
   cost.memory_bytes = frames * frame_bytes + 1.5 * (1 << 30);
   return cost;
+}
+
+RunCost remaining_run_cost(const RunCost& full, const TrainerSettings& s, std::int64_t done_env_steps) {
+  const double total = static_cast<double>(s.env_steps);
+  const double seed = std::min(total, static_cast<double>(s.seed_agent_steps) * s.action_repeat);
+  const double done = std::clamp(static_cast<double>(done_env_steps), 0.0, total);
+  auto share_left = [](double from, double to, double at) {  // of the span [from, to] still ahead of `at`
+    return to > from ? std::clamp((to - std::max(at, from)) / (to - from), 0.0, 1.0) : 0.0;
+  };
+  RunCost left = full;
+  left.seed_s = full.seed_s * share_left(0.0, seed, done);
+  left.idm_pretrain_s = done >= seed ? 0.0 : full.idm_pretrain_s;  // runs at the seed phase's last step
+  const double training = share_left(seed, total, done);
+  left.train_env_s = full.train_env_s * training;
+  left.update_s = full.update_s * training;
+  left.eval_s = full.eval_s * share_left(0.0, total, done);
+  return left;
 }
 
 }  // namespace skipframe

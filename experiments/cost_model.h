@@ -75,4 +75,10 @@ struct RunCost {
 RunCost estimate_run_cost(const TrainerSettings& settings, const Config& config, const EnvSpec& spec,
                           bool uses_skipped_frames, bool needs_inverse_dynamics, const CostTable& table);
 
+// What is left of `full` once a run has reached `done_env_steps` (its checkpoint): the seed phase
+// by the share of its env steps still to come (seed_agent_steps x K of them), the IDM pre-training
+// unless the seed phase is over, training by the share of the post-seed env steps still to come,
+// evaluation by the share of all env steps. Memory stays: the store fills up all the same.
+RunCost remaining_run_cost(const RunCost& full, const TrainerSettings& settings, std::int64_t done_env_steps);
+
 }  // namespace skipframe

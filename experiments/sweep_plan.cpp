@@ -2,6 +2,10 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
 #include "core/atomic_file.h"
 #include "core/errors.h"
 
@@ -24,6 +28,14 @@ RunState run_state(const fs::path& run_dir) {
   return RunState::New;
 }
 
+std::int64_t checkpoint_env_step(const fs::path& run_dir) {
+  std::ifstream in(run_dir / "checkpoint" / "MANIFEST.json");
+  if (!in) return 0;
+  const nlohmann::json manifest = nlohmann::json::parse(in, nullptr, false);  // no exceptions
+  if (manifest.is_discarded() || !manifest.contains("env_step") || !manifest["env_step"].is_number_integer()) return 0;
+  return std::max<std::int64_t>(0, manifest["env_step"].get<std::int64_t>());
+}
+
 std::vector<SweepRun> plan_sweep(const std::vector<PlannedRun>& runs, const fs::path& out, const fs::path& binary) {
   const fs::path root = fs::absolute(out).lexically_normal();
   std::vector<SweepRun> sweep;
@@ -34,7 +46,10 @@ std::vector<SweepRun> plan_sweep(const std::vector<PlannedRun>& runs, const fs::
     entry.config_file = root / "configs" / (run.run.name + ".toml");
     entry.fresh_log = root / "logs" / (run.run.name + ".log");
     entry.state = run_state(entry.dir);
+    if (run.cost) entry.cost_to_go = *run.cost;
     if (entry.state == RunState::Interrupted) {
+      entry.checkpoint_env_step = checkpoint_env_step(entry.dir);
+      if (run.cost) entry.cost_to_go = remaining_run_cost(*run.cost, run.prepared.settings, entry.checkpoint_env_step);
       entry.argv = {binary.string(), "train", "--resume", entry.dir.string()};
     } else {
       entry.argv = {binary.string(), "train", "--config", entry.config_file.string(), "--out", entry.dir.string()};

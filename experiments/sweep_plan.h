@@ -9,6 +9,7 @@
 // A run is finished when DIR/<run>/summary.json exists (skipped), interrupted when
 // DIR/<run>/config.toml exists without it (continued with `train --resume DIR/<run>`), new
 // otherwise (`train --config DIR/configs/<run>.toml --out DIR/<run>`).
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -26,11 +27,17 @@ struct SweepRun {
   std::filesystem::path config_file;  // DIR/configs/<run>.toml
   std::filesystem::path fresh_log;    // DIR/logs/<run>.log
   RunState state = RunState::New;
+  std::int64_t checkpoint_env_step = 0;  // interrupted runs: the env step of their checkpoint (0: none)
+  RunCost cost_to_go;                 // plan.cost less what the checkpoint has done (cost_model.h)
   std::vector<std::string> argv;      // the child's command line, argv[0] the program
 };
 
 // The state of a run directory, by the rule above.
 RunState run_state(const std::filesystem::path& run_dir);
+
+// The env step RUN/checkpoint/MANIFEST.json records, 0 when there is none or it cannot be read
+// (for estimates only: nothing is verified or loaded).
+std::int64_t checkpoint_env_step(const std::filesystem::path& run_dir);
 
 // Lays out `runs` under `out` (absolute paths), with `binary` as the program the children run.
 std::vector<SweepRun> plan_sweep(const std::vector<PlannedRun>& runs, const std::filesystem::path& out,

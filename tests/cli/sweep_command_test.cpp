@@ -54,6 +54,38 @@ TEST(PresetsCommand, ListsEveryPresetWithRunsAndHours) {
   EXPECT_NE(table.out.find("CPU h"), std::string::npos);
 }
 
+double estimated_cpu_hours(const std::string& sweep_output) {
+  const std::string key = "estimated ";
+  const auto at = sweep_output.find(key);
+  return at == std::string::npos ? -1.0 : std::stod(sweep_output.substr(at + key.size()));
+}
+
+TEST(SweepCommand, AnInterruptedRunIsEstimatedFromItsCheckpoint) {
+  const fs::path dir = fs::path(fresh_temp_dir("sweep_to_go")) / "out";
+  const std::string sweep = "sweep --preset pixels-cartpole-b32 --only seed=1 --only method=sac --dry-run --out " + dir.string();
+  const auto fresh = run_skipframe(sweep);
+  ASSERT_EQ(fresh.exit_status, 0) << fresh.err;
+  // The run stopped at 80k of its 100k env steps: its seed phase and most of its training are done.
+  const fs::path run = dir / "cartpole-swingup__sac__s1";
+  fs::create_directories(run / "checkpoint");
+  std::ofstream(run / "config.toml") << "# a run's settings\n";
+  std::ofstream(run / "checkpoint" / "MANIFEST.json") << R"({"format": 1, "env_step": 80000, "files": []})";
+  const auto resumed = run_skipframe(sweep);
+  ASSERT_EQ(resumed.exit_status, 0) << resumed.err;
+  EXPECT_NE(resumed.out.find("cartpole-swingup__sac__s1  interrupted"), std::string::npos) << resumed.out;
+  EXPECT_NE(resumed.out.find("to go of"), std::string::npos) << resumed.out;
+  EXPECT_NE(resumed.out.find("(checkpoint at env step 80000)"), std::string::npos) << resumed.out;
+  const double full = estimated_cpu_hours(fresh.out), left = estimated_cpu_hours(resumed.out);
+  EXPECT_GT(full, 0.0) << fresh.out;
+  EXPECT_LT(left, 0.3 * full) << resumed.out;  // about a fifth of the training, none of the seed phase
+  EXPECT_GT(left, 0.0) << resumed.out;
+  // A manifest that cannot be read counts as no progress, not as an error.
+  std::ofstream(run / "checkpoint" / "MANIFEST.json") << "{ not json";
+  const auto unreadable = run_skipframe(sweep);
+  ASSERT_EQ(unreadable.exit_status, 0) << unreadable.err;
+  EXPECT_NE(unreadable.out.find("(checkpoint at env step 0)"), std::string::npos) << unreadable.out;
+}
+
 TEST(SweepCommand, DryRunListsRunsAndCommandsAndWritesNothing) {
   const fs::path dir = fs::path(fresh_temp_dir("sweep_dry")) / "out";
   const auto result = run_skipframe("sweep " + kTwoSmokeRuns + " --jobs 2 --dry-run --out " + dir.string());

@@ -57,6 +57,34 @@ TEST(CostModel, UpdateCostsScaleFromTheBatchTheTableWasMeasuredAt) {
               cost_of(full, "cartpole-swingup__sac__s1").update_s / 4, 1e-6);
 }
 
+TEST(CostModel, WhatIsLeftOfARunFollowsItsCheckpoint) {
+  const CostTable table = load_cost_table(default_cost_table_path());
+  const std::vector<PlannedRun> runs = plan_runs(load_preset("pixels-cartpole-b32").runs, &table);
+  for (const PlannedRun& run : runs) {
+    if (run.run.name != "cartpole-swingup__sac_idm__s1") continue;
+    const RunCost& full = *run.cost;
+    const TrainerSettings& s = run.prepared.settings;
+    const std::int64_t seed_end = static_cast<std::int64_t>(s.seed_agent_steps) * s.action_repeat;
+    ASSERT_GT(full.idm_pretrain_s, 0.0);
+    EXPECT_DOUBLE_EQ(remaining_run_cost(full, s, 0).total_s(), full.total_s());
+    EXPECT_DOUBLE_EQ(remaining_run_cost(full, s, s.env_steps).total_s(), 0.0);
+    // Halfway through the seed phase: half of it, the pre-training and all the training are left.
+    const RunCost seeding = remaining_run_cost(full, s, seed_end / 2);
+    EXPECT_NEAR(seeding.seed_s, full.seed_s / 2, 1e-9 * full.seed_s);
+    EXPECT_DOUBLE_EQ(seeding.idm_pretrain_s, full.idm_pretrain_s);
+    EXPECT_DOUBLE_EQ(seeding.update_s, full.update_s);
+    // Halfway through the training: no seed phase, no pre-training, half the updates.
+    const RunCost training = remaining_run_cost(full, s, (seed_end + s.env_steps) / 2);
+    EXPECT_EQ(training.seed_s, 0.0);
+    EXPECT_EQ(training.idm_pretrain_s, 0.0);
+    EXPECT_NEAR(training.update_s, full.update_s / 2, 1e-9 * full.update_s);
+    EXPECT_NEAR(training.train_env_s, full.train_env_s / 2, 1e-9 * full.train_env_s);
+    EXPECT_EQ(training.memory_bytes, full.memory_bytes);  // the store still fills up
+    return;
+  }
+  FAIL() << "no run cartpole-swingup__sac_idm__s1 in pixels-cartpole-b32";
+}
+
 TEST(CostModel, AMeasuredSizeMustBePositive) {
   const std::filesystem::path file = shipped_table_with("hidden_dim = 0\n", "bad_size");
   try {
