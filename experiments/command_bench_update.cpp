@@ -31,7 +31,7 @@ void print_text(const nlohmann::ordered_json& r) {
     fmt::print(" against a conv forward's {:.1f} GFLOP/s ({:.0f}%) and its conv mix's {:.1f} GFLOP/s ({:.0f}%)",
                r["conv_gflops"].get<double>(), 100.0 * r["critic_fraction_of_conv"].get<double>(),
                r["conv_mix_gflops"].get<double>(), 100.0 * r["critic_fraction_of_conv_mix"].get<double>());
-  fmt::print("\n");
+  fmt::print("\n  one action (batch 1) {:.2f} ms\n", r["act_ms"].get<double>());
   if (r.contains("critic_update_operators")) {
     fmt::print("  critic update by operator (self time per update):\n");
     for (const auto& row : r["critic_update_operators"]) {

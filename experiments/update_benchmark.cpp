@@ -39,7 +39,6 @@ double process_cpu_seconds() {
   return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
 }
 
-
 // Fills `store` with `episodes` whole episodes of the run's task.
 void fill_store(const TrainerSettings& settings, const EnvSpec& spec, int episodes, ReplayStore& store) {
   const auto env = make_env(settings.task, env_options_for(settings));

@@ -29,6 +29,7 @@ void expect_consistent_breakdown(const nlohmann::json& report) {
   EXPECT_GT(report["breakdown_ms"]["critic"].get<double>(), 0.0);
   EXPECT_GT(report["breakdown_ms"]["extra_critic"].get<double>(), 0.0);
   EXPECT_GT(report["breakdown_ms"]["sample"].get<double>(), 0.0);
+  EXPECT_GT(report["act_ms"].get<double>(), 0.0);  // one action, timed alone
 }
 
 TEST(BenchUpdateCommand, PixelSacIdmReportsEveryPhaseAndBothRates) {
@@ -90,7 +91,9 @@ TEST(BenchUpdateCommand, ProfileListsTheCriticUpdatesOperators) {
     // Every row records its inputs' sizes but the autograd engine's own ranges
     // ("autograd::engine::evaluate_function: AddBackward0"), which take none; whether those pass
     // the 0.05 ms cut depends on the machine's speed.
-    if (name.rfind("autograd::engine::", 0) != 0) EXPECT_FALSE(row["input_shapes"].get<std::string>().empty()) << name;
+    if (name.rfind("autograd::engine::", 0) != 0) {
+      EXPECT_FALSE(row["input_shapes"].get<std::string>().empty()) << name;
+    }
   }
   EXPECT_TRUE(convolution);
   EXPECT_TRUE(convolution_gradient);
