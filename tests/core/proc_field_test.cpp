@@ -29,6 +29,9 @@ TEST(ProcField, FindsTheLineByItsWholeNameAndTrimsTheValue) {
 }
 
 TEST(MachineDescription, NamesThreadsAndVectorUnitOnLinux) {
+  if (!std::filesystem::exists("/proc/cpuinfo") || !std::filesystem::exists("/proc/meminfo")) {
+    GTEST_SKIP() << "no /proc here (a chroot without it mounted): nothing to describe the machine from";
+  }
   const std::string line = describe_machine();
   EXPECT_NE(line.find("hardware threads"), std::string::npos) << line;
   EXPECT_TRUE(line.find("AVX") != std::string::npos || line.find("no AVX2") != std::string::npos) << line;
