@@ -4,6 +4,7 @@
 // machines is visible. Several minutes at the default sizes: every task renders 2 x --frames
 // frames, and every method runs a few pixel and a few hundred state agent steps.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <memory>
 
@@ -27,11 +28,7 @@ std::string command_line(const BenchCostsArgs& args) {
   std::string line = fmt::format("skipframe bench costs --frames {} --update-task {} --batch {} --threads {} --steps {} "
                                  "--warmup {}",
                                  o.frames, o.update_task, o.batch, o.threads, o.steps, o.warmup);
-  if (!o.tasks.empty()) {
-    std::string tasks;
-    for (const std::string& task : o.tasks) tasks += (tasks.empty() ? "" : ",") + task;
-    line += " --tasks " + tasks;
-  }
+  if (!o.tasks.empty()) line += fmt::format(" --tasks {}", fmt::join(o.tasks, ","));
   for (const std::string& assignment : o.overrides) line += " --set " + assignment;
   return line;
 }
@@ -39,8 +36,8 @@ std::string command_line(const BenchCostsArgs& args) {
 void print_ratio(const std::string& what, double measured, double base, bool rate) {
   // Rates (frames/s) and costs (ms) both as "how much slower this machine is".
   const double slower = rate ? base / measured : measured / base;
-  auto number = [](double value) { return value >= 1000 ? fmt::format("{:.0f}", value) : fmt::format("{:.4g}", value); };
-  fmt::print("  {:<38} {:>8} (base {:>8}): {:.2f}x the base's time\n", what, number(measured), number(base), slower);
+  fmt::print("  {:<38} {:>8} (base {:>8}): {:.2f}x the base's time\n", what, cost_number_text(measured),
+             cost_number_text(base), slower);
 }
 
 void run_bench_costs(const BenchCostsArgs& args) {

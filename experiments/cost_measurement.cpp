@@ -1,9 +1,11 @@
 #include "experiments/cost_measurement.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <ctime>
 
+#include "core/config.h"
 #include "core/errors.h"
 #include "core/machine_description.h"
 #include "core/machine_load.h"
@@ -12,14 +14,21 @@
 #include "experiments/update_benchmark.h"
 
 namespace skipframe {
+
+std::string cost_number_text(double value) {
+  return value >= 1000 ? fmt::format("{:.0f}", value) : fmt::format("{:.4g}", value);
+}
+
 namespace {
 
 constexpr int kRenderSize = 100;  // the size the table's render rates are per (cost_model.h)
 
-std::string joined(const std::vector<std::string>& names) {
-  std::string text;
-  for (const std::string& name : names) text += (text.empty() ? "" : ", ") + name;
-  return text;
+// The names of a map's keys, in order.
+template <typename Map>
+std::vector<std::string> key_names(const Map& map) {
+  std::vector<std::string> names;
+  for (const auto& entry : map) names.push_back(entry.first);
+  return names;
 }
 
 std::string today() {
@@ -55,7 +64,7 @@ TaskCost measure_task(const std::string& task, const TaskCost& base, const CostM
 ObsCost measure_obs(const std::string& obs, const ObsCost& base, const CostMeasurementOptions& options,
                     MeasuredSizes& sizes) {
   ObsCost cost;
-  for (const auto& [method, base_ms] : base.step_ms) {
+  for (const std::string& method : key_names(base.step_ms)) {
     UpdateBenchmarkRequest request;
     request.task = options.update_task;
     request.method = method;
@@ -83,36 +92,21 @@ ObsCost measure_obs(const std::string& obs, const ObsCost& base, const CostMeasu
     }
     report_progress(options, fmt::format("{} {}: {:.1f} ms per agent step", obs, method, step_ms));
   }
-  // The base table names sac and sac_idm (cost_model.h's extra, act and IDM costs come from them).
-  if (cost.extra_ms <= 0.0 || cost.act_ms <= 0.0 || cost.idm_fit_ms <= 0.0) {
-    usage_error("the base table's update.{}.step_ms must list sac and sac_idm (it lists: {})", obs,
-                [&] {
-                  std::vector<std::string> names;
-                  for (const auto& entry : base.step_ms) names.push_back(entry.first);
-                  return joined(names);
-                }());
-  }
   return cost;
 }
 
-// Four significant digits, without an exponent for the large rates (physics steps/s).
-std::string number(double value) { return value >= 1000 ? fmt::format("{:.0f}", value) : fmt::format("{:.4g}", value); }
+// A string as TOML text, quoted and escaped by the project's TOML library (core/config.h).
+std::string toml_string(const std::string& text) {
+  Config value;
+  value.set_string("text", text);
+  return value.value_text("text");
+}
 
 std::string obs_section(const std::string& obs, const ObsCost& cost) {
   std::string methods;
-  for (const auto& [method, ms] : cost.step_ms) methods += (methods.empty() ? "" : ", ") + method + " = " + number(ms);
+  for (const auto& [method, ms] : cost.step_ms) methods += (methods.empty() ? "" : ", ") + method + " = " + cost_number_text(ms);
   return fmt::format("[update.{}]\nstep_ms = {{ {} }}\nextra_ms = {}\nidm_fit_ms = {}\nact_ms = {}\n", obs, methods,
-                     number(cost.extra_ms), number(cost.idm_fit_ms), number(cost.act_ms));
-}
-
-// A TOML basic string: quotes and backslashes escaped.
-std::string quoted(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
+                     cost_number_text(cost.extra_ms), cost_number_text(cost.idm_fit_ms), cost_number_text(cost.act_ms));
 }
 
 }  // namespace
@@ -121,15 +115,20 @@ CostTable measure_cost_table(const CostTable& base, const CostMeasurementOptions
   if (options.frames < 1) usage_error("--frames {} is out of range: it must be >= 1", options.frames);
   if (options.batch < 1) usage_error("--batch {} is out of range: it must be >= 1", options.batch);
   if (options.steps < 0) usage_error("--steps {} is out of range: it must be >= 1 (0 = the default)", options.steps);
-  std::vector<std::string> tasks = options.tasks;
-  std::vector<std::string> known;
-  for (const auto& entry : base.tasks) known.push_back(entry.first);
-  if (tasks.empty()) tasks = known;
+  // extra_ms and act_ms come from sac's measurement and idm_fit_ms from sac_idm's (cost_model.h).
+  for (const auto& [obs, cost] : {std::pair<const char*, const ObsCost&>{"pixels", base.pixels}, {"states", base.states}}) {
+    if (cost.step_ms.count("sac") == 0 || cost.step_ms.count("sac_idm") == 0) {
+      usage_error("the base table's update.{}.step_ms must list sac and sac_idm (it lists: {})", obs,
+                  fmt::join(key_names(cost.step_ms), ", "));
+    }
+  }
+  const std::vector<std::string> known = key_names(base.tasks);
+  const std::vector<std::string> tasks = options.tasks.empty() ? known : options.tasks;
   for (const std::string& task : tasks) {
     if (base.tasks.count(task) == 0) {
       usage_error("--tasks: '{}' is not in the base table {}, whose replay bytes per frame the new table takes "
                   "(its tasks: {})",
-                  task, base.file.string(), joined(known));
+                  task, base.file.string(), fmt::join(known, ", "));
     }
   }
 
@@ -154,15 +153,15 @@ std::string format_cost_table(const CostTable& table, const std::string& command
   text += fmt::format(
       "[measurement]\nmachine = {}\ndate = {}\nthreads = {}\ncommit = {}\ncommands = [ {} ]\n"
       "batch = {}\nimage_size = {}\nconv_filters = {}\nhidden_dim = {}\n",
-      quoted(table.machine), quoted(table.date), table.threads, quoted(commit), quoted(command),
-      number(table.sizes.batch), number(table.sizes.image_size), number(table.sizes.conv_filters),
-      number(table.sizes.hidden_dim));
+      toml_string(table.machine), toml_string(table.date), table.threads, toml_string(commit), toml_string(command),
+      cost_number_text(table.sizes.batch), cost_number_text(table.sizes.image_size), cost_number_text(table.sizes.conv_filters),
+      cost_number_text(table.sizes.hidden_dim));
   text += "\n# ---- per task: physics, rendering at 100x100, replay bytes per frame ----\n";
   for (const auto& [task, cost] : table.tasks) {
     text += fmt::format("[task.{}]\ncontrol_steps_per_s = {}\nrender_frames_per_s = {{ default = {}, fast = {} }}\n"
                         "frame_bytes = {}\n\n",
-                        task, number(cost.control_steps_per_s), number(cost.render_frames_per_s_default),
-                        number(cost.render_frames_per_s_fast), number(cost.frame_bytes));
+                        task, cost_number_text(cost.control_steps_per_s), cost_number_text(cost.render_frames_per_s_default),
+                        cost_number_text(cost.render_frames_per_s_fast), cost_number_text(cost.frame_bytes));
   }
   text += "# ---- per agent step after the seed phase at M = 1 (act, sample, update), at the sizes above ----\n";
   text += obs_section("pixels", table.pixels) + "\n" + obs_section("states", table.states);

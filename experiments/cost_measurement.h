@@ -34,6 +34,10 @@ struct CostMeasurementOptions {
 // UsageError naming the option and what is allowed for a task the base table lacks or a bad size.
 CostTable measure_cost_table(const CostTable& base, const CostMeasurementOptions& options);
 
+// A measured number as the table writes it: four significant digits, no exponent for rates of
+// 1000 and more (physics steps/s).
+std::string cost_number_text(double value);
+
 // The table as TOML that load_cost_table reads back, with a header naming the machine, the date,
 // the commit and `command` (the command line that measured it).
 std::string format_cost_table(const CostTable& table, const std::string& command, const std::string& commit);

@@ -7,6 +7,7 @@
 #include <map>
 #include <optional>
 #include <tuple>
+#include <vector>
 #include <sstream>
 
 #include "core/config.h"
@@ -42,16 +43,28 @@ RunCostMeasurement measure(const fs::path& dir) {
       if (timing->row_has_every_field(row)) timing_rows[timing->number(row, 0)] = row;
     }
   }
+  // env + render: its env and store phases; updates: act and update; other: every other phase.
+  std::vector<std::size_t> env_columns, update_columns;
+  if (timing) {
+    env_columns = {timing->column("env_s"), timing->column("store_s")};
+    update_columns = {timing->column("act_s"), timing->column("update_s")};
+  }
   double timed_steps = 0, timed_env = 0, timed_update = 0, timed_other = 0;
   auto add_timed = [&](double env_step, double steps) {
     const auto found = timing_rows.find(env_step);
     if (found == timing_rows.end()) return;
     const std::size_t row = found->second;
-    auto phase = [&](const char* name) { return timing->number(row, timing->column(name)); };
-    const double env = phase("env_s") + phase("store_s"), update = phase("act_s") + phase("update_s");
+    auto sum = [&](const std::vector<std::size_t>& columns) {
+      double seconds = 0.0;
+      for (const std::size_t column : columns) seconds += timing->number(row, column);
+      return seconds;
+    };
+    double total = 0.0;  // column 0 is the env step
+    for (std::size_t column = 1; column < timing->header().size(); ++column) total += timing->number(row, column);
+    const double env = sum(env_columns), update = sum(update_columns);
     timed_env += env;
     timed_update += update;
-    timed_other += phase("idm_pretrain_s") + phase("probe_s") + phase("eval_s") + phase("checkpoint_s") + phase("other_s");
+    timed_other += total - env - update;
     timed_steps += steps;
   };
   const std::size_t env_step_column = csv.column("env_step");

@@ -3,11 +3,11 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
 #include "core/errors.h"
+#include "core/trainer/checkpoint.h"
 
 namespace skipframe {
 
@@ -29,11 +29,13 @@ RunState run_state(const fs::path& run_dir) {
 }
 
 std::int64_t checkpoint_env_step(const fs::path& run_dir) {
-  std::ifstream in(run_dir / "checkpoint" / "MANIFEST.json");
-  if (!in) return 0;
-  const nlohmann::json manifest = nlohmann::json::parse(in, nullptr, false);  // no exceptions
-  if (manifest.is_discarded() || !manifest.contains("env_step") || !manifest["env_step"].is_number_integer()) return 0;
-  return std::max<std::int64_t>(0, manifest["env_step"].get<std::int64_t>());
+  try {
+    const nlohmann::json manifest = read_checkpoint_manifest(run_dir / "checkpoint");
+    if (!manifest.contains("env_step") || !manifest["env_step"].is_number_integer()) return 0;
+    return std::max<std::int64_t>(0, manifest["env_step"].get<std::int64_t>());
+  } catch (const UsageError&) {
+    return 0;  // missing or unreadable: the resume will say what is wrong with it
+  }
 }
 
 std::vector<SweepRun> plan_sweep(const std::vector<PlannedRun>& runs, const fs::path& out, const fs::path& binary) {

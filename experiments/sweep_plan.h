@@ -35,8 +35,8 @@ struct SweepRun {
 // The state of a run directory, by the rule above.
 RunState run_state(const std::filesystem::path& run_dir);
 
-// The env step RUN/checkpoint/MANIFEST.json records, 0 when there is none or it cannot be read
-// (for estimates only: nothing is verified or loaded).
+// The env step RUN/checkpoint's manifest records (read_checkpoint_manifest), 0 when there is none or it
+// cannot be read (for estimates only: the files are not hashed and nothing is loaded).
 std::int64_t checkpoint_env_step(const std::filesystem::path& run_dir);
 
 // Lays out `runs` under `out` (absolute paths), with `binary` as the program the children run.
