@@ -107,20 +107,6 @@ std::vector<EvalPoint> read_evaluations(const fs::path& file) {
   return points;
 }
 
-std::optional<std::int64_t> read_finished_env_steps(const fs::path& file) {
-  if (!fs::exists(file)) return std::nullopt;
-  nlohmann::json summary;
-  try {
-    summary = nlohmann::json::parse(read_text(file));
-  } catch (const nlohmann::json::exception& e) {
-    usage_error("{} is not valid JSON: {}", file.string(), e.what());
-  }
-  if (!summary.is_object() || !summary.contains("env_steps")) return std::nullopt;
-  const auto& steps = summary["env_steps"];
-  if (!steps.is_number()) usage_error("{}: env_steps = {} is not a number", file.string(), steps.dump());
-  return steps.get<std::int64_t>();
-}
-
 // Finds the evaluation a seed contributes at `env_step`: its last one at or before the step.
 const EvalPoint* last_point_at_or_before(const SeedCurve& seed, std::int64_t env_step) {
   const auto after = std::upper_bound(seed.points.begin(), seed.points.end(), env_step,
@@ -202,6 +188,28 @@ std::vector<fs::path> find_run_directories(const std::vector<fs::path>& paths) {
   return unique;
 }
 
+std::optional<RunSummary> read_run_summary(const fs::path& file) {
+  if (!fs::exists(file)) return std::nullopt;
+  nlohmann::json json;
+  try {
+    json = nlohmann::json::parse(read_text(file));
+  } catch (const nlohmann::json::exception& e) {
+    usage_error("{} is not valid JSON: {}", file.string(), e.what());
+  }
+  if (!json.is_object()) usage_error("{}: expected a JSON object, found {}", file.string(), json.type_name());
+  auto field = [&](const char* key, bool (nlohmann::json::*is_type)() const noexcept, const char* type) {
+    const nlohmann::json* value = json.contains(key) ? &json[key] : nullptr;
+    if (value != nullptr && !((*value).*is_type)()) usage_error("{}: {} = {} is not {}", file.string(), key, value->dump(), type);
+    return value;
+  };
+  RunSummary summary;
+  if (const auto* steps = field("env_steps", &nlohmann::json::is_number, "a number")) summary.env_steps = steps->get<std::int64_t>();
+  if (const auto* wall = field("wall_s", &nlohmann::json::is_number, "a number")) summary.wall_s = wall->get<double>();
+  if (const auto* threads = field("threads", &nlohmann::json::is_number_integer, "an integer")) summary.threads = threads->get<int>();
+  if (const auto* machine = field("machine", &nlohmann::json::is_string, "a string")) summary.machine = machine->get<std::string>();
+  return summary;
+}
+
 RunResult load_run(const fs::path& directory) {
   RunResult run;
   run.directory = directory;
@@ -226,7 +234,7 @@ RunResult load_run(const fs::path& directory) {
     usage_error("{}: run.task, run.method and run.obs must not be empty", config_file.string());
   }
   run.evaluations = read_evaluations(directory / "eval.csv");
-  run.finished_env_steps = read_finished_env_steps(directory / "summary.json");
+  if (const auto summary = read_run_summary(directory / "summary.json")) run.finished_env_steps = summary->env_steps;
   return run;
 }
 

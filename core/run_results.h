@@ -73,6 +73,18 @@ struct CurveStatistic {
   SeedStatistic statistic;
 };
 
+// summary.json, which the trainer writes when a run has finished.
+struct RunSummary {
+  std::optional<std::int64_t> env_steps;
+  double wall_s = 0.0;   // summed over the processes that trained the run, resumes included
+  int threads = 0;       // its LibTorch threads; 0 where not recorded (runs older than the field)
+  std::string machine;   // describe_machine() of where it finished; empty where not recorded
+};
+
+// std::nullopt when `file` does not exist; UsageError naming the file when it is not JSON or a
+// field holds the wrong type.
+std::optional<RunSummary> read_run_summary(const std::filesystem::path& file);
+
 // True when `directory` holds both eval.csv and config.toml.
 bool is_run_directory(const std::filesystem::path& directory);
 

@@ -12,6 +12,8 @@
 #include <thread>
 
 #include "core/errors.h"
+#include "core/machine_description.h"
+#include "experiments/cost_calibration.h"
 #include "experiments/commands.h"
 #include "experiments/run_plan.h"
 #include "experiments/slurm_script.h"
@@ -76,7 +78,11 @@ void run_sweep_command(const SweepArgs& args) {
   const CostTable costs = load_cost_table(args.costs.empty() ? default_cost_table_path() : std::filesystem::path(args.costs));
   const std::vector<PlannedRun> planned = plan_runs(runs, &costs);
   const std::filesystem::path program = current_program();
-  const std::vector<SweepRun> sweep = plan_sweep(planned, args.out, program);
+  std::vector<SweepRun> sweep = plan_sweep(planned, args.out, program);
+  // A Slurm job runs on other machines: its --time stays the table's (a bound, slurm_script.h).
+  const CostCalibration calibration =
+      args.slurm ? CostCalibration{} : calibrate_costs(sweep, describe_machine(), costs.threads);
+  apply_calibration(sweep, calibration);
 
   int finished = 0;
   double remaining_s = 0.0;
@@ -87,6 +93,7 @@ void run_sweep_command(const SweepArgs& args) {
   fmt::print("sweep of preset {}: {} of its {} runs into {} ({} finished earlier), {}; estimated {:.1f} CPU h to go\n",
              preset.name, sweep.size(), preset.runs.size(), args.out, finished,
              args.slurm ? "as a Slurm job array" : fmt::format("{} at a time", args.jobs), remaining_s / 3600);
+  if (!args.slurm) fmt::print("  ({})\n", calibration_text(calibration));
   std::fflush(stdout);  // before any child starts: a redirected stdout is block-buffered
 
   if (args.dry_run) {

@@ -17,6 +17,7 @@
 #include "core/binary_file.h"
 #include "core/csv_log.h"
 #include "core/errors.h"
+#include "core/machine_description.h"
 #include "core/stop_signals.h"
 #include "core/text_file.h"
 #include "core/trainer/checkpoint.h"
@@ -593,7 +594,11 @@ void OffPolicyTrainer::write_summary() {
   json["env_steps"] = result.env_steps;
   json["agent_steps"] = result.agent_steps;
   json["updates"] = result.updates;
-  json["wall_s"] = result.wall_s;
+  json["wall_s"] = result.wall_s;  // summed over the processes that trained it (resumes included)
+  json["threads"] = settings_.threads;
+  // Where it finished: `sweep` scales its estimates by the wall time of runs finished on the
+  // machine it runs on (experiments/cost_calibration.h).
+  json["machine"] = describe_machine();
   json["task"] = settings_.task;
   json["method"] = settings_.method;
   json["obs"] = settings_.obs;

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/machine_description.h"
 #include "tests/cli/program_runner.h"
 
 namespace skipframe {
@@ -84,6 +85,34 @@ TEST(SweepCommand, AnInterruptedRunIsEstimatedFromItsCheckpoint) {
   const auto unreadable = run_skipframe(sweep);
   ASSERT_EQ(unreadable.exit_status, 0) << unreadable.err;
   EXPECT_NE(unreadable.out.find("(checkpoint at env step 0)"), std::string::npos) << unreadable.out;
+}
+
+TEST(SweepCommand, EstimatesAreScaledByTheRunsThatFinishedOnThisMachine) {
+  const fs::path dir = fs::path(fresh_temp_dir("sweep_calibrated")) / "out";
+  const std::string sweep = "sweep --preset pixels-cartpole-b32 --only seed=1,2 --only method=sac --dry-run --out " + dir.string();
+  const auto table_only = run_skipframe(sweep);
+  ASSERT_EQ(table_only.exit_status, 0) << table_only.err;
+  EXPECT_NE(table_only.out.find("no run of this sweep has finished on this machine yet"), std::string::npos)
+      << table_only.out;
+  // Seed 1 finished elsewhere: it says nothing about this machine.
+  const fs::path seed1 = dir / "cartpole-swingup__sac__s1";
+  fs::create_directories(seed1);
+  std::ofstream(seed1 / "summary.json")
+      << R"({"env_steps": 100000, "wall_s": 36000, "threads": 1, "machine": "some other machine"})";
+  const auto elsewhere = run_skipframe(sweep);
+  ASSERT_EQ(elsewhere.exit_status, 0) << elsewhere.err;
+  EXPECT_NE(elsewhere.out.find("no run of this sweep has finished on this machine yet"), std::string::npos)
+      << elsewhere.out;
+  // Finished here in 10 hours at one thread: seed 2, the same run but for its seed, is estimated at 10 h.
+  nlohmann::json summary = {{"env_steps", 100000}, {"wall_s", 36000}, {"threads", 1}, {"machine", describe_machine()}};
+  std::ofstream(seed1 / "summary.json") << summary.dump();
+  const auto calibrated = run_skipframe(sweep);
+  ASSERT_EQ(calibrated.exit_status, 0) << calibrated.err;
+  EXPECT_NEAR(estimated_cpu_hours(calibrated.out), 10.0, 0.051) << calibrated.out;
+  EXPECT_NE(calibrated.out.find("over 1 run"), std::string::npos) << calibrated.out;
+  const auto seed2 = calibrated.out.find("cartpole-swingup__sac__s2  new");
+  ASSERT_NE(seed2, std::string::npos) << calibrated.out;
+  EXPECT_EQ(calibrated.out.find("est. 10.0 h", seed2), calibrated.out.find('\n', seed2) - 11) << calibrated.out;
 }
 
 TEST(SweepCommand, DryRunListsRunsAndCommandsAndWritesNothing) {

@@ -227,6 +227,31 @@ TEST(RunResults, MalformedFilesNameTheFileLineAndValue) {
   EXPECT_NE(missing_key.find("run.seed"), std::string::npos) << missing_key;
 }
 
+TEST(RunResults, ReadsASummaryWithAndWithoutItsNewerFields) {
+  const fs::path dir = fresh_dir("summary");
+  EXPECT_FALSE(read_run_summary(dir / "summary.json").has_value());
+  std::ofstream(dir / "summary.json")
+      << R"({"env_steps": 100000, "wall_s": 12204.5, "threads": 2, "machine": "AMD EPYC, 2 hardware threads"})";
+  const auto full = read_run_summary(dir / "summary.json");
+  ASSERT_TRUE(full.has_value());
+  EXPECT_EQ(full->env_steps, 100000);
+  EXPECT_DOUBLE_EQ(full->wall_s, 12204.5);
+  EXPECT_EQ(full->threads, 2);
+  EXPECT_EQ(full->machine, "AMD EPYC, 2 hardware threads");
+  // Runs finished before threads and machine were recorded.
+  std::ofstream(dir / "summary.json") << R"({"env_steps": 50000, "wall_s": 10.0})";
+  const auto old = read_run_summary(dir / "summary.json");
+  ASSERT_TRUE(old.has_value());
+  EXPECT_EQ(old->threads, 0);
+  EXPECT_EQ(old->machine, "");
+  std::ofstream(dir / "summary.json") << R"({"env_steps": 50000, "threads": "two"})";
+  const std::string wrong_type = message_of([&] { read_run_summary(dir / "summary.json"); });
+  EXPECT_NE(wrong_type.find("summary.json: threads = \"two\" is not an integer"), std::string::npos) << wrong_type;
+  std::ofstream(dir / "summary.json") << "[1, 2]";
+  const std::string not_object = message_of([&] { read_run_summary(dir / "summary.json"); });
+  EXPECT_NE(not_object.find("expected a JSON object"), std::string::npos) << not_object;
+}
+
 TEST(RunResults, AHalfWrittenLastLineOfARunningTrainingIsSkipped) {
   const fs::path dir = fresh_dir("half_written");
   write_fake_run(dir, seed_run(1, {{0, 1}}));

@@ -6,6 +6,7 @@
 
 #include "agents/method_spec.h"
 #include "core/errors.h"
+#include "core/machine_description.h"
 #include "experiments/training_run.h"
 #include "tests/training/run_fixtures.h"
 
@@ -89,6 +90,8 @@ TEST_P(EveryMethod, ShortPixelRunWritesValidLogs) {
   EXPECT_EQ(summary_json["env_steps"], 400);
   EXPECT_EQ(summary_json["method"], GetParam());
   EXPECT_TRUE(summary_json.contains("commit"));
+  EXPECT_EQ(summary_json["threads"], 1);
+  EXPECT_EQ(summary_json["machine"], describe_machine());  // what sweep's estimates calibrate by
   // config.toml replays: it parses back to the resolved settings.
   const Config replay = Config::parse(slurp(dir / "config.toml"), "config.toml");
   EXPECT_TRUE(replay == run.config);
