@@ -436,10 +436,13 @@ void OffPolicyTrainer::print_progress() {
   const Counters& c = counters_;
   progress_rate_.observe(c.env_steps, since_start_.seconds(), c.updates > 0);
   if (since_progress_.seconds() < 10.0) return;
-  fmt::print(stderr, "[{}] env step {}/{} ({:.0f}%) | {:.0f} env steps/s | ETA {} | last eval {:.1f}\n",
-             settings_.task, c.env_steps, settings_.env_steps, 100.0 * c.env_steps / settings_.env_steps,
-             progress_rate_.steps_per_second(), format_duration(progress_rate_.seconds_until(settings_.env_steps)),
-             c.final_eval_return);
+  // The seed phase runs several times faster than learning (progress_rate.h): an ETA from its
+  // rate would promise a fraction of the real time.
+  const std::string eta = c.updates > 0 ? "ETA " + format_duration(progress_rate_.seconds_until(settings_.env_steps))
+                                        : std::string("seed phase, ETA once updates start");
+  fmt::print(stderr, "[{}] env step {}/{} ({:.0f}%) | {:.0f} env steps/s | {} | last eval {:.1f}\n", settings_.task,
+             c.env_steps, settings_.env_steps, 100.0 * c.env_steps / settings_.env_steps,
+             progress_rate_.steps_per_second(), eta, c.final_eval_return);
   since_progress_.restart();
 }
 
