@@ -13,6 +13,7 @@
 
 #include "core/errors.h"
 #include "core/machine_description.h"
+#include "core/run_results.h"
 #include "experiments/cost_calibration.h"
 #include "experiments/commands.h"
 #include "experiments/run_plan.h"
@@ -55,6 +56,21 @@ std::vector<std::string> expand_filters(const std::vector<std::string>& filters)
 
 std::string hours_text(double seconds) {
   return seconds < 3600 ? fmt::format("{:.0f} min", seconds / 60) : fmt::format("{:.1f} h", seconds / 3600);
+}
+
+// A finished run's line in a dry run: what it took, beside the table's estimate above it.
+std::string finished_text(const std::filesystem::path& run_dir, const std::string& this_machine) {
+  std::optional<RunSummary> summary;
+  try {
+    summary = read_run_summary(run_dir / "summary.json");
+  } catch (const UsageError&) {
+  }
+  if (!summary || !(summary->wall_s > 0.0)) return "(skipped)";
+  const std::string threads = summary->threads > 0 ? fmt::format(" at {} thread(s)", summary->threads) : "";
+  const std::string where = summary->machine.empty()         ? ""
+                            : summary->machine == this_machine ? " on this machine"
+                                                               : " on " + summary->machine;
+  return fmt::format("(skipped; it took {} of wall time{}{})", hours_text(summary->wall_s), threads, where);
 }
 
 void run_sweep_command(const SweepArgs& args) {
@@ -105,7 +121,7 @@ void run_sweep_command(const SweepArgs& args) {
               : fmt::format("est. {}", hours_text(run.plan.cost->total_s()));
       fmt::print("{}  {}  {} thread(s), {}\n  {}\n", run.plan.run.name, to_string(run.state),
                  run.plan.prepared.settings.threads, estimate,
-                 run.state == RunState::Finished ? "(skipped)" : shell_line(run.argv));
+                 run.state == RunState::Finished ? finished_text(run.dir, describe_machine()) : shell_line(run.argv));
     }
     return;
   }

@@ -103,6 +103,9 @@ TEST(SweepCommand, EstimatesAreScaledByTheRunsThatFinishedOnThisMachine) {
   ASSERT_EQ(elsewhere.exit_status, 0) << elsewhere.err;
   EXPECT_NE(elsewhere.out.find("no run of this sweep has finished on this machine yet"), std::string::npos)
       << elsewhere.out;
+  EXPECT_NE(elsewhere.out.find("(skipped; it took 10.0 h of wall time at 1 thread(s) on some other machine)"),
+            std::string::npos)
+      << elsewhere.out;
   // Finished here in 10 hours at one thread: seed 2, the same run but for its seed, is estimated at 10 h.
   nlohmann::json summary = {{"env_steps", 100000}, {"wall_s", 36000}, {"threads", 1}, {"machine", describe_machine()}};
   std::ofstream(seed1 / "summary.json") << summary.dump();
@@ -110,6 +113,9 @@ TEST(SweepCommand, EstimatesAreScaledByTheRunsThatFinishedOnThisMachine) {
   ASSERT_EQ(calibrated.exit_status, 0) << calibrated.err;
   EXPECT_NEAR(estimated_cpu_hours(calibrated.out), 10.0, 0.051) << calibrated.out;
   EXPECT_NE(calibrated.out.find("over 1 run"), std::string::npos) << calibrated.out;
+  EXPECT_NE(calibrated.out.find("(skipped; it took 10.0 h of wall time at 1 thread(s) on this machine)"),
+            std::string::npos)
+      << calibrated.out;
   const auto seed2 = calibrated.out.find("cartpole-swingup__sac__s2  new");
   ASSERT_NE(seed2, std::string::npos) << calibrated.out;
   EXPECT_EQ(calibrated.out.find("est. 10.0 h", seed2), calibrated.out.find('\n', seed2) - 11) << calibrated.out;
