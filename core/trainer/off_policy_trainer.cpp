@@ -635,6 +635,8 @@ TrainingSummary OffPolicyTrainer::run() {
     if (c.env_steps >= c.next_checkpoint) {
       while (c.next_checkpoint <= c.env_steps) c.next_checkpoint += s.checkpoint_every;
       if (c.env_steps < s.env_steps) save_checkpoint();  // the final one follows below
+    } else if (s.checkpoint_every_s > 0.0 && wall_.seconds() >= s.checkpoint_every_s && c.env_steps < s.env_steps) {
+      save_checkpoint();  // wall_ counts from the last checkpoint (or this process's start)
     }
     print_progress();
     if (stop_signal() != 0) return stop_early();

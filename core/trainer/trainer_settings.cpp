@@ -1,6 +1,7 @@
 #include "core/trainer/trainer_settings.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "envs/task_registry.h"
 
@@ -49,6 +50,10 @@ SettingsTable<TrainerSettings> build_table() {
       [](const S& s) { return s.device; }, "where the networks run");
   table.add("run.checkpoint_every", &S::checkpoint_every, 0, 2000000000,
             "env steps between checkpoints (train --resume); 0 = only the final one");
+  table.add("run.checkpoint_every_s", &S::checkpoint_every_s, ">= 0",
+            [](double seconds) { return seconds >= 0.0 && std::isfinite(seconds); },
+            "also a checkpoint once this many wall seconds have passed since the last one (a slow "
+            "run killed without warning loses at most that much); 0 = by env steps only");
   table.add("run.video", &S::video, "write DIR/videos/eval_<env_step>.mp4 of each evaluation's first episode");
   table.add("run.probe_samples", &S::probe_samples, 0, 100000,
             "skipped-frame transitions the pseudo-action probe replays at each evaluation; 0 = no probe");

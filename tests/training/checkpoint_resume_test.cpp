@@ -254,6 +254,46 @@ TEST(CheckpointResume, PixelRunKilledAtRandomPointsEndsLikeTheUninterruptedRun) 
   check_killed_and_resumed("kill_pixels", pixel_run(), 2, 12);
 }
 
+// Checkpoints by wall time only (none by env steps): they land wherever the clock says, and a kill
+// after any of them resumes to the uninterrupted run's logs.
+Config timed_checkpoint_run() {
+  Config config = state_run();
+  config.set_int("run.checkpoint_every", 0);
+  config.set_double("run.checkpoint_every_s", 0.05);
+  return config;
+}
+
+TEST(CheckpointResume, CheckpointsByWallTimeFallBetweenScheduledOnes) {
+  const fs::path scratch = fresh_run_dir("timed_" + std::to_string(::getpid()));
+  const fs::path config_file = write_config(scratch, timed_checkpoint_run());
+  std::string log;
+  ASSERT_EQ(run_to_end(spawn_skipframe({"train", "--config", config_file.string(), "--out", (scratch / "run").string()}), log), 0)
+      << log;
+  // The run takes seconds: many checkpoints 0.05 s apart, then the final one at env step 2400.
+  int checkpoints = 0;
+  for (auto at = log.find("checkpoint at env step"); at != std::string::npos; at = log.find("checkpoint at env step", at + 1)) {
+    ++checkpoints;
+  }
+  EXPECT_GE(checkpoints, 3) << log;
+  EXPECT_NE(log.find("checkpoint at env step 2400:"), std::string::npos) << log;
+  // Without the time limit only the final one is written.
+  Config untimed = timed_checkpoint_run();
+  untimed.set_double("run.checkpoint_every_s", 0);
+  fs::create_directories(scratch / "untimed");
+  const fs::path untimed_file = write_config(scratch / "untimed", untimed);
+  std::string untimed_log;
+  ASSERT_EQ(run_to_end(spawn_skipframe({"train", "--config", untimed_file.string(), "--out", (scratch / "untimed" / "run").string()}),
+                       untimed_log),
+            0)
+      << untimed_log;
+  EXPECT_EQ(untimed_log.find("checkpoint at env step"), untimed_log.rfind("checkpoint at env step")) << untimed_log;
+  fs::remove_all(scratch);
+}
+
+TEST(CheckpointResume, RunCheckpointedByWallTimeKilledAtRandomPointsEndsLikeTheUninterruptedRun) {
+  check_killed_and_resumed("kill_timed", timed_checkpoint_run(), 3, 13);
+}
+
 // ---- refusals: one error line, exit 2, the directory unchanged ----
 
 std::map<std::string, std::string> snapshot(const fs::path& dir) {
