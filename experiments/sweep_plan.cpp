@@ -3,6 +3,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <map>
+#include <tuple>
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
@@ -58,7 +60,33 @@ std::vector<SweepRun> plan_sweep(const std::vector<PlannedRun>& runs, const fs::
     }
     sweep.push_back(std::move(entry));
   }
+  order_seed_by_seed(sweep);
   return sweep;
+}
+
+void order_seed_by_seed(std::vector<SweepRun>& sweep) {
+  // Each run's place within its (task, method, variant): finished runs first, then interrupted,
+  // then new ones, each in the preset's order.
+  std::map<std::tuple<std::string, std::string, std::string>, int> taken;
+  std::vector<int> place(sweep.size());
+  for (const RunState state : {RunState::Finished, RunState::Interrupted, RunState::New}) {
+    for (std::size_t i = 0; i < sweep.size(); ++i) {
+      if (sweep[i].state != state) continue;
+      const TrainerSettings& s = sweep[i].plan.prepared.settings;
+      place[i] = taken[{s.task, s.method, s.variant}]++;
+    }
+  }
+  std::vector<std::size_t> order(sweep.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const bool a_started = sweep[a].state == RunState::Interrupted, b_started = sweep[b].state == RunState::Interrupted;
+    if (a_started != b_started) return a_started;
+    return place[a] < place[b];
+  });
+  std::vector<SweepRun> ordered;
+  ordered.reserve(sweep.size());
+  for (const std::size_t i : order) ordered.push_back(std::move(sweep[i]));
+  sweep = std::move(ordered);
 }
 
 void record_sweep(const fs::path& out, const Preset& preset) {

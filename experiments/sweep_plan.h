@@ -39,9 +39,17 @@ RunState run_state(const std::filesystem::path& run_dir);
 // cannot be read (for estimates only: the files are not hashed and nothing is loaded).
 std::int64_t checkpoint_env_step(const std::filesystem::path& run_dir);
 
-// Lays out `runs` under `out` (absolute paths), with `binary` as the program the children run.
+// Lays out `runs` under `out` (absolute paths), with `binary` as the program the children run,
+// in the order order_seed_by_seed gives them.
 std::vector<SweepRun> plan_sweep(const std::vector<PlannedRun>& runs, const std::filesystem::path& out,
                                  const std::filesystem::path& binary);
+
+// The order a sweep runs its runs in: interrupted runs first (they are partly done), then seed by
+// seed: every (task, method, variant) gets its next seed before any gets the one after, counting
+// the seeds it has finished, so a sweep stopped part-way leaves every method with as many seeds as
+// the others (or one fewer), not five seeds of the first method and none of the last. Stable: ties
+// keep the preset's order.
+void order_seed_by_seed(std::vector<SweepRun>& sweep);
 
 // Writes DIR/sweep.toml, or checks that the one there records the same preset (UsageError
 // otherwise: two presets' runs in one folder would mix in report and plot).
