@@ -312,14 +312,18 @@ std::vector<CurveGroup> group_runs(const std::vector<RunResult>& runs) {
   return ordered;
 }
 
-SeedStatistic statistic_at(const CurveGroup& group, std::int64_t env_step) {
+std::vector<double> seed_values_at(const CurveGroup& group, std::int64_t env_step) {
   std::vector<double> values;
   for (const SeedCurve& seed : group.seeds) {
     if (seed.covered_env_steps < env_step) continue;  // still training: it has not got there yet
     const EvalPoint* point = last_point_at_or_before(seed, env_step);
     if (point != nullptr) values.push_back(point->episode_return);
   }
-  return statistic_of(values, static_cast<int>(group.seeds.size()));
+  return values;
+}
+
+SeedStatistic statistic_at(const CurveGroup& group, std::int64_t env_step) {
+  return statistic_of(seed_values_at(group, env_step), static_cast<int>(group.seeds.size()));
 }
 
 SeedStatistic final_statistic(const CurveGroup& group) {

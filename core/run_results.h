@@ -110,7 +110,11 @@ int task_order(const std::string& task);
 // Position of a method in the paper's order (sac, sac_avg, sac_idm, ...), then peers by name.
 int method_order(const std::string& method);
 
-// The statistic at `env_step` under the rule in the header comment.
+// Each seed's value at `env_step` under the rule in the header comment (seeds that have not
+// covered the step, or have no evaluation at or before it, are left out), in seed order.
+std::vector<double> seed_values_at(const CurveGroup& group, std::int64_t env_step);
+
+// The statistic of seed_values_at.
 SeedStatistic statistic_at(const CurveGroup& group, std::int64_t env_step);
 
 // Each seed's last evaluation, whatever step it reached; seeds with no evaluation yet are left out.

@@ -1,7 +1,8 @@
-// `skipframe report DIR... [--at 100000,500000] [--markdown] [--reference CSV ...] [--cost]`: a table
+// `skipframe report DIR... [--at 100000,500000] [--markdown] [--reference CSV ...] [--cost|--probe|--improvement]`: a table
 // of eval return at given env steps, mean ± std over seeds, one row per task and method; with
 // --cost, the runs' wall time per 1e5 training iterations instead (Table 1, cost_report.h); with
-// --probe, the pseudo-action probe's errors at those steps (probe_report.h).
+// --probe, the pseudo-action probe's errors at those steps (probe_report.h); with --improvement,
+// how often a run of one method beats a run of another (improvement_report.h).
 #include <fmt/format.h>
 
 #include "core/env_step_text.h"
@@ -9,6 +10,7 @@
 #include "core/run_results.h"
 #include "experiments/commands.h"
 #include "experiments/cost_report.h"
+#include "experiments/improvement_report.h"
 #include "experiments/probe_report.h"
 #include "experiments/report_table.h"
 
@@ -22,6 +24,7 @@ struct ReportArgs {
   std::vector<std::string> references;
   bool cost = false;
   bool probe = false;
+  bool improvement = false;
 };
 
 void run_report(const ReportArgs& args) {
@@ -33,6 +36,10 @@ void run_report(const ReportArgs& args) {
   const std::vector<CurveGroup> runs = group_runs(load_runs({args.paths.begin(), args.paths.end()}));
   if (args.probe) {
     fmt::print("{}", probe_report_table(runs, steps, args.markdown));
+    return;
+  }
+  if (args.improvement) {
+    fmt::print("{}", improvement_table(runs, steps, args.markdown));
     return;
   }
   const std::vector<CurveGroup> references = load_reference_files(reference_paths(args.references));
@@ -56,6 +63,14 @@ void add_report_command(CLI::App& app) {
                     "Print the runs' wall time per 1e5 training iterations (the table1 preset's table) instead");
   command->add_flag("--probe", args->probe,
                     "Print the pseudo-action probe's errors logged in train.csv (run.probe_samples) instead");
+  command->add_flag("--improvement", args->improvement,
+                    "Print, for every pair of methods, how often a run of one beats a run of the other at those "
+                    "steps (probability of improvement, 95% stratified bootstrap interval) instead");
+  auto* cost = command->get_option("--cost");
+  auto* probe = command->get_option("--probe");
+  auto* improvement = command->get_option("--improvement");
+  cost->excludes(probe)->excludes(improvement);
+  probe->excludes(improvement);
   command->callback([args] { run_report(*args); });
 }
 

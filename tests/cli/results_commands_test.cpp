@@ -77,6 +77,28 @@ TEST(ReportCommand, MarkdownAndCustomStepsAndReferenceRows) {
   EXPECT_EQ(result.out.find("500k"), std::string::npos);
 }
 
+TEST(ReportCommand, ImprovementComparesEveryPairOfMethodsTaskByTask) {
+  const std::string dir = write_sweep("report_improvement");
+  const auto result = run_skipframe("report " + dir + " --at 100k,500k --improvement");
+  ASSERT_EQ(result.exit_status, 0) << result.err;
+  // 100k: sac_idm's 600 and 400 against sac's 300, 500 and 700 win 3 of the 6 pairs; cheetah-run
+  // has no sac_idm, so only cartpole-swingup counts.
+  const auto at_100k = result.out.find("P(X > Y) at env step 100k");
+  const auto at_500k = result.out.find("P(X > Y) at env step 500k");
+  ASSERT_NE(at_100k, std::string::npos) << result.out;
+  ASSERT_NE(at_500k, std::string::npos) << result.out;
+  const std::string first = result.out.substr(at_100k, at_500k - at_100k), second = result.out.substr(at_500k);
+  EXPECT_NE(first.find("pair           cheetah-run  cartpole-swingup"), std::string::npos) << first;
+  EXPECT_NE(first.find("sac_idm > sac            -        0.50 (2x3)"), std::string::npos) << first;
+  EXPECT_NE(first.find("(1 task)"), std::string::npos) << first;
+  // 500k: sac_idm's seed 2 has not got there; its seed 1 (850) beats 700 and 800, not 900.
+  EXPECT_NE(second.find("0.67 (1x3)"), std::string::npos) << second;
+  EXPECT_EQ(result.out.find("sac > sac_idm"), std::string::npos) << "the later method of the paper's order comes first";
+
+  const auto both = run_skipframe("report " + dir + " --improvement --cost");
+  EXPECT_EQ(both.exit_status, 2) << both.out;
+}
+
 TEST(PlotCommand, WritesAPngWithOnePanelPerTask) {
   const std::string dir = write_sweep("plot_png");
   std::ofstream(dir + "/drqv2.csv") << ",agent,task,seed,frame,episode_reward,hour\n"
