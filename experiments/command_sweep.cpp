@@ -95,9 +95,10 @@ void run_sweep_command(const SweepArgs& args) {
   const std::vector<PlannedRun> planned = plan_runs(runs, &costs);
   const std::filesystem::path program = current_program();
   std::vector<SweepRun> sweep = plan_sweep(planned, args.out, program);
+  const std::string this_machine = describe_machine();
   // A Slurm job runs on other machines: its --time stays the table's (a bound, slurm_script.h).
   const CostCalibration calibration =
-      args.slurm ? CostCalibration{} : calibrate_costs(sweep, describe_machine(), costs.threads);
+      args.slurm ? CostCalibration{} : calibrate_costs(sweep, this_machine, costs.threads);
   apply_calibration(sweep, calibration);
 
   int finished = 0;
@@ -121,7 +122,7 @@ void run_sweep_command(const SweepArgs& args) {
               : fmt::format("est. {}", hours_text(run.plan.cost->total_s()));
       fmt::print("{}  {}  {} thread(s), {}\n  {}\n", run.plan.run.name, to_string(run.state),
                  run.plan.prepared.settings.threads, estimate,
-                 run.state == RunState::Finished ? finished_text(run.dir, describe_machine()) : shell_line(run.argv));
+                 run.state == RunState::Finished ? finished_text(run.dir, this_machine) : shell_line(run.argv));
     }
     return;
   }
