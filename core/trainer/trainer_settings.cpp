@@ -50,7 +50,7 @@ SettingsTable<TrainerSettings> build_table() {
       [](const S& s) { return s.device; }, "where the networks run");
   table.add("run.checkpoint_every", &S::checkpoint_every, 0, 2000000000,
             "env steps between checkpoints (train --resume); 0 = only the final one");
-  table.add("run.checkpoint_every_s", &S::checkpoint_every_s, ">= 0",
+  table.add("run.checkpoint_every_s", &S::checkpoint_every_s, "a finite number of seconds >= 0",
             [](double seconds) { return seconds >= 0.0 && std::isfinite(seconds); },
             "also a checkpoint once this many wall seconds have passed since the last one (a slow "
             "run killed without warning loses at most that much); 0 = by env steps only");

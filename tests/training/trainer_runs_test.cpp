@@ -141,6 +141,9 @@ TEST(TrainerRuns, BadSettingsAreRefusedNamingTheKey) {
   Config bad_agent_key = tiny_pixel_run("sac");
   bad_agent_key.set_int("agent.no_such_key", 4);
   expect_refusal(bad_agent_key, "no_such_key");
+  Config negative_seconds = tiny_pixel_run("sac");
+  negative_seconds.set_double("run.checkpoint_every_s", -1);
+  expect_refusal(negative_seconds, "'run.checkpoint_every_s' = '-1.0' is not allowed: expected a finite number of seconds >= 0");
   Config batch_too_big = tiny_pixel_run("sac");
   batch_too_big.set_int("train.batch_size", 64);
   expect_refusal(batch_too_big, "train.batch_size");
