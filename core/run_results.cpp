@@ -204,6 +204,9 @@ std::optional<RunSummary> read_run_summary(const fs::path& file) {
   };
   RunSummary summary;
   if (const auto* steps = field("env_steps", &nlohmann::json::is_number, "a number")) summary.env_steps = steps->get<std::int64_t>();
+  if (const auto* last = field("final_eval_return", &nlohmann::json::is_number, "a number")) {
+    summary.final_eval_return = last->get<double>();
+  }
   if (const auto* wall = field("wall_s", &nlohmann::json::is_number, "a number")) summary.wall_s = wall->get<double>();
   if (const auto* threads = field("threads", &nlohmann::json::is_number_integer, "an integer")) summary.threads = threads->get<int>();
   if (const auto* machine = field("machine", &nlohmann::json::is_string, "a string")) summary.machine = machine->get<std::string>();

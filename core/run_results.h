@@ -76,6 +76,7 @@ struct CurveStatistic {
 // summary.json, which the trainer writes when a run has finished.
 struct RunSummary {
   std::optional<std::int64_t> env_steps;
+  std::optional<double> final_eval_return;
   double wall_s = 0.0;   // summed over the processes that trained the run, resumes included
   int threads = 0;       // its LibTorch threads; 0 where not recorded (runs older than the field)
   std::string machine;   // describe_machine() of where it finished; empty where not recorded

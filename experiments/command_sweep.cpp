@@ -13,7 +13,6 @@
 
 #include "core/errors.h"
 #include "core/machine_description.h"
-#include "core/run_results.h"
 #include "experiments/cost_calibration.h"
 #include "experiments/commands.h"
 #include "experiments/run_plan.h"
@@ -59,12 +58,7 @@ std::string hours_text(double seconds) {
 }
 
 // A finished run's line in a dry run: what it took, beside the table's estimate above it.
-std::string finished_text(const std::filesystem::path& run_dir, const std::string& this_machine) {
-  std::optional<RunSummary> summary;
-  try {
-    summary = read_run_summary(run_dir / "summary.json");
-  } catch (const UsageError&) {
-  }
+std::string finished_text(const std::optional<RunSummary>& summary, const std::string& this_machine) {
   if (!summary || !(summary->wall_s > 0.0)) return "(skipped)";
   const std::string threads = summary->threads > 0 ? fmt::format(" at {} thread(s)", summary->threads) : "";
   const std::string where = summary->machine.empty()         ? ""
@@ -122,7 +116,7 @@ void run_sweep_command(const SweepArgs& args) {
               : fmt::format("est. {}", hours_text(run.plan.cost->total_s()));
       fmt::print("{}  {}  {} thread(s), {}\n  {}\n", run.plan.run.name, to_string(run.state),
                  run.plan.prepared.settings.threads, estimate,
-                 run.state == RunState::Finished ? finished_text(run.dir, this_machine) : shell_line(run.argv));
+                 run.state == RunState::Finished ? finished_text(run.summary, this_machine) : shell_line(run.argv));
     }
     return;
   }

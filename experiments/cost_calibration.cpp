@@ -4,8 +4,6 @@
 
 #include <vector>
 
-#include "core/errors.h"
-#include "core/run_results.h"
 
 namespace skipframe {
 namespace {
@@ -29,12 +27,7 @@ CostCalibration calibrate_costs(const std::vector<SweepRun>& sweep, const std::s
   calibration.machine = machine;
   for (const SweepRun& run : sweep) {
     if (run.state != RunState::Finished || !run.plan.cost || run.plan.cost->total_s() <= 0.0) continue;
-    std::optional<RunSummary> summary;
-    try {
-      summary = read_run_summary(run.dir / "summary.json");
-    } catch (const UsageError&) {
-      continue;
-    }
+    const std::optional<RunSummary>& summary = run.summary;
     if (!summary || summary->machine != machine || summary->threads <= 0 || !(summary->wall_s > 0.0)) continue;
     const double measured = summary->wall_s * summary->threads;
     const double estimated = run.plan.cost->total_s() * table_threads;

@@ -37,9 +37,10 @@ struct CostCalibration {
   const CalibrationRatio* ratio_for(const std::string& obs, const std::string& method) const;
 };
 
-// From the finished runs of `sweep` whose summary.json names `machine` (describe_machine() of the
-// caller) and its threads, and that have an estimate. A summary.json that cannot be read counts
-// as no measurement, not as an error: the estimates only advise.
+// From the finished runs of `sweep` whose summary (SweepRun::summary, read by plan_sweep) names
+// `machine` (describe_machine() of the caller) and its threads, and that have an estimate. A
+// summary.json that could not be read counts as no measurement, not as an error: the estimates
+// only advise.
 CostCalibration calibrate_costs(const std::vector<SweepRun>& sweep, const std::string& machine, int table_threads);
 
 // Scales the time of every unfinished run's estimates (plan.cost and cost_to_go) by its ratio;

@@ -30,6 +30,14 @@ RunState run_state(const fs::path& run_dir) {
   return RunState::New;
 }
 
+std::optional<RunSummary> readable_run_summary(const fs::path& run_dir) {
+  try {
+    return read_run_summary(run_dir / "summary.json");
+  } catch (const UsageError&) {
+    return std::nullopt;
+  }
+}
+
 std::int64_t checkpoint_env_step(const fs::path& run_dir) {
   try {
     const nlohmann::json manifest = read_checkpoint_manifest(run_dir / "checkpoint");
@@ -51,6 +59,7 @@ std::vector<SweepRun> plan_sweep(const std::vector<PlannedRun>& runs, const fs::
     entry.fresh_log = root / "logs" / (run.run.name + ".log");
     entry.state = run_state(entry.dir);
     if (run.cost) entry.cost_to_go = *run.cost;
+    if (entry.state == RunState::Finished) entry.summary = readable_run_summary(entry.dir);
     if (entry.state == RunState::Interrupted) {
       entry.checkpoint_env_step = checkpoint_env_step(entry.dir);
       if (run.cost) entry.cost_to_go = remaining_run_cost(*run.cost, run.prepared.settings, entry.checkpoint_env_step);

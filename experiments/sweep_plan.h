@@ -11,9 +11,11 @@
 // otherwise (`train --config DIR/configs/<run>.toml --out DIR/<run>`).
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "core/run_results.h"
 #include "experiments/run_plan.h"
 
 namespace skipframe {
@@ -29,11 +31,16 @@ struct SweepRun {
   RunState state = RunState::New;
   std::int64_t checkpoint_env_step = 0;  // interrupted runs: the env step of their checkpoint (0: none)
   RunCost cost_to_go;                 // plan.cost less what the checkpoint has done (cost_model.h)
+  std::optional<RunSummary> summary;  // finished runs: their summary.json, when it can be read
   std::vector<std::string> argv;      // the child's command line, argv[0] the program
 };
 
 // The state of a run directory, by the rule above.
 RunState run_state(const std::filesystem::path& run_dir);
+
+// RUN/summary.json (read_run_summary), std::nullopt when it is missing or cannot be read: for
+// what a sweep prints and estimates, where a broken summary is no measurement, not an error.
+std::optional<RunSummary> readable_run_summary(const std::filesystem::path& run_dir);
 
 // The env step RUN/checkpoint's manifest records (read_checkpoint_manifest), 0 when there is none or it
 // cannot be read (for estimates only: the files are not hashed and nothing is loaded).

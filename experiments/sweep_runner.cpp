@@ -12,7 +12,6 @@
 #include <cstring>
 #include <fstream>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "core/stop_signals.h"
@@ -90,13 +89,9 @@ pid_t start_child(const SweepRun& run, const fs::path& log) {
 }
 
 std::string final_return_text(const fs::path& run_dir) {
-  try {
-    std::ifstream in(run_dir / "summary.json");
-    const nlohmann::json summary = nlohmann::json::parse(in);
-    return fmt::format("final eval return {:.1f}", summary.at("final_eval_return").get<double>());
-  } catch (const std::exception&) {
-    return "no summary";
-  }
+  const std::optional<RunSummary> summary = readable_run_summary(run_dir);
+  if (!summary || !summary->final_eval_return) return "no summary";
+  return fmt::format("final eval return {:.1f}", *summary->final_eval_return);
 }
 
 std::string duration_text(double seconds) {

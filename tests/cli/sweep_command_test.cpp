@@ -181,6 +181,7 @@ TEST(SweepCommand, RunsTwoRunsThenSkipsThemWhenRunAgain) {
         << "two jobs share the cores: max(1, cores / 2) threads each";
   }
   EXPECT_EQ(count(first.out, ": finished in "), 2) << first.out;
+  EXPECT_EQ(count(first.out, ", final eval return "), 2) << "read back from each run's summary.json: " << first.out;
   EXPECT_NE(first.out.find("[2/2] "), std::string::npos);
   const std::string record = slurp(dir / "sweep.toml");
   EXPECT_TRUE(record.find("preset = 'smoke'") != std::string::npos || record.find("preset = \"smoke\"") != std::string::npos)

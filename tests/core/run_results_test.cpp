@@ -231,10 +231,11 @@ TEST(RunResults, ReadsASummaryWithAndWithoutItsNewerFields) {
   const fs::path dir = fresh_dir("summary");
   EXPECT_FALSE(read_run_summary(dir / "summary.json").has_value());
   std::ofstream(dir / "summary.json")
-      << R"({"env_steps": 100000, "wall_s": 12204.5, "threads": 2, "machine": "AMD EPYC, 2 hardware threads"})";
+      << R"({"final_eval_return": 251.7, "env_steps": 100000, "wall_s": 12204.5, "threads": 2, "machine": "AMD EPYC, 2 hardware threads"})";
   const auto full = read_run_summary(dir / "summary.json");
   ASSERT_TRUE(full.has_value());
   EXPECT_EQ(full->env_steps, 100000);
+  EXPECT_EQ(full->final_eval_return, 251.7);
   EXPECT_DOUBLE_EQ(full->wall_s, 12204.5);
   EXPECT_EQ(full->threads, 2);
   EXPECT_EQ(full->machine, "AMD EPYC, 2 hardware threads");
@@ -244,6 +245,7 @@ TEST(RunResults, ReadsASummaryWithAndWithoutItsNewerFields) {
   ASSERT_TRUE(old.has_value());
   EXPECT_EQ(old->threads, 0);
   EXPECT_EQ(old->machine, "");
+  EXPECT_FALSE(old->final_eval_return.has_value());
   std::ofstream(dir / "summary.json") << R"({"env_steps": 50000, "threads": "two"})";
   const std::string wrong_type = message_of([&] { read_run_summary(dir / "summary.json"); });
   EXPECT_NE(wrong_type.find("summary.json: threads = \"two\" is not an integer"), std::string::npos) << wrong_type;

@@ -44,11 +44,12 @@ struct SweepBuilder {
     return runs.back();
   }
 
-  // `summary` is summary.json's text.
+  // `summary` is summary.json's text, read as plan_sweep reads it.
   void finish(const std::string& name, const std::string& obs, const std::string& method, double estimated_s,
               const std::string& summary) {
-    const SweepRun& run = add(name, obs, method, estimated_s, RunState::Finished);
+    SweepRun& run = add(name, obs, method, estimated_s, RunState::Finished);
     std::ofstream(run.dir / "summary.json") << summary;
+    run.summary = readable_run_summary(run.dir);
   }
 };
 
@@ -64,6 +65,7 @@ TEST(CostCalibration, RatioIsWallTimesThreadsOverTheEstimateOfRunsFinishedHere) 
   sweep.finish("elsewhere", "pixels", "sac", 1000, summary_json(9000, 1, "another machine"));
   sweep.finish("old", "pixels", "sac", 1000, R"({"env_steps": 100000, "wall_s": 9000})");  // no machine recorded
   sweep.finish("broken", "pixels", "sac", 1000, "{ not json");
+  EXPECT_FALSE(sweep.runs.back().summary.has_value()) << "an unreadable summary is no measurement, not an error";
   const CostCalibration calibration = calibrate_costs(sweep.runs, kHere, 1);
   EXPECT_EQ(calibration.runs, 2);
   const CalibrationRatio* ratio = calibration.ratio_for("pixels", "sac");
