@@ -1,8 +1,10 @@
 // `skipframe sweep --preset P --out DIR [--only key=value[,value...] ...] [--jobs N] [--threads N] [--dry-run]
 //  [--slurm [--slurm-opt=OPT ...] [--slurm-no-submit]]`: every (task, method, seed, variant) run of
 // a preset into DIR/<run>/, as child processes of this program (experiments/sweep_runner.h), or as
-// a Slurm job array (experiments/slurm_script.h). Finished runs are skipped and interrupted ones
-// continued, so running the same command again completes a sweep. Layout: experiments/sweep_plan.h.
+// a Slurm job array (experiments/slurm_script.h). Finished runs are skipped, runs another process
+// trains now are left to it, and interrupted ones continued, so running the same command again
+// completes a sweep, and a second sweep into the same DIR (on other cores, or a dry run to see
+// where the sweep stands) never collides with the first. Layout: experiments/sweep_plan.h.
 #include <sched.h>
 
 #include <fmt/format.h>
@@ -95,28 +97,33 @@ void run_sweep_command(const SweepArgs& args) {
       args.slurm ? CostCalibration{} : calibrate_costs(sweep, this_machine, costs.threads);
   apply_calibration(sweep, calibration);
 
-  int finished = 0;
+  int finished = 0, running = 0;
   double remaining_s = 0.0;
   for (const SweepRun& run : sweep) {
     if (run.state == RunState::Finished) ++finished;
+    else if (run.state == RunState::Running) ++running;  // their time is the other process's
     else remaining_s += run.cost_to_go.total_s();
   }
-  fmt::print("sweep of preset {}: {} of its {} runs into {} ({} finished earlier), {}; estimated {:.1f} CPU h to go\n",
-             preset.name, sweep.size(), preset.runs.size(), args.out, finished,
+  const std::string elsewhere = running > 0 ? fmt::format(", {} training in another process", running) : "";
+  fmt::print("sweep of preset {}: {} of its {} runs into {} ({} finished earlier{}), {}; estimated {:.1f} CPU h to go\n",
+             preset.name, sweep.size(), preset.runs.size(), args.out, finished, elsewhere,
              args.slurm ? "as a Slurm job array" : fmt::format("{} at a time", args.jobs), remaining_s / 3600);
   if (!args.slurm) fmt::print("  ({})\n", calibration_text(calibration));
   std::fflush(stdout);  // before any child starts: a redirected stdout is block-buffered
 
   if (args.dry_run) {
     for (const SweepRun& run : sweep) {
+      const bool started = run.state == RunState::Interrupted || run.state == RunState::Running;
       const std::string estimate =
-          run.state == RunState::Interrupted
-              ? fmt::format("est. {} to go of {} (checkpoint at env step {})", hours_text(run.cost_to_go.total_s()),
-                            hours_text(run.plan.cost->total_s()), run.checkpoint_env_step)
-              : fmt::format("est. {}", hours_text(run.plan.cost->total_s()));
+          started ? fmt::format("est. {} to go of {} (checkpoint at env step {})", hours_text(run.cost_to_go.total_s()),
+                                hours_text(run.plan.cost->total_s()), run.checkpoint_env_step)
+                  : fmt::format("est. {}", hours_text(run.plan.cost->total_s()));
+      const std::string next = run.state == RunState::Finished ? finished_text(run.summary, this_machine)
+                               : run.state == RunState::Running
+                                   ? "(skipped: another process is training it; a sweep after it stops continues it)"
+                                   : shell_line(run.argv);
       fmt::print("{}  {}  {} thread(s), {}\n  {}\n", run.plan.run.name, to_string(run.state),
-                 run.plan.prepared.settings.threads, estimate,
-                 run.state == RunState::Finished ? finished_text(run.summary, this_machine) : shell_line(run.argv));
+                 run.plan.prepared.settings.threads, estimate, next);
     }
     return;
   }
@@ -128,10 +135,11 @@ void run_sweep_command(const SweepArgs& args) {
   if (args.slurm) {
     std::vector<SweepRun> pending;
     for (const SweepRun& run : sweep) {
-      if (run.state != RunState::Finished) pending.push_back(run);
+      if (run.state != RunState::Finished && run.state != RunState::Running) pending.push_back(run);
     }
     if (pending.empty()) {
-      fmt::print("every run has finished; nothing to submit\n");
+      fmt::print(running > 0 ? "every run has finished or is training in another process; nothing to submit\n"
+                             : "every run has finished; nothing to submit\n");
       return;
     }
     const SlurmJob job = slurm_job_for(pending, preset, args.slurm_options);
@@ -149,8 +157,10 @@ void run_sweep_command(const SweepArgs& args) {
   }
 
   const SweepOutcome outcome = run_sweep(sweep, args.jobs);
-  fmt::print("sweep {}: {} finished now, {} finished earlier, {} failed{}\n", preset.name, outcome.finished,
-             outcome.skipped, outcome.failed, outcome.interrupted ? ", interrupted" : "");
+  fmt::print("sweep {}: {} finished now, {} finished earlier, {}{} failed{}\n", preset.name, outcome.finished,
+             outcome.skipped,
+             outcome.elsewhere > 0 ? fmt::format("{} left to another process, ", outcome.elsewhere) : "",
+             outcome.failed, outcome.interrupted ? ", interrupted" : "");
   std::fflush(stdout);
   // Not a UsageError: the command was right, some runs were not (their logs say why).
   if (outcome.interrupted) std::exit(128 + outcome.signal);
@@ -165,7 +175,8 @@ void run_sweep_command(const SweepArgs& args) {
 void add_sweep_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "sweep",
-      "Run every run of a preset into DIR/<run>/ (or submit them to Slurm); again: skips finished, resumes interrupted");
+      "Run every run of a preset into DIR/<run>/ (or submit them to Slurm); again: skips finished runs and runs another "
+      "process trains, resumes interrupted ones");
   auto args = std::make_shared<SweepArgs>();
   command->add_option("--preset", args->preset, "Preset name (see `skipframe presets`) or file")->required();
   command->add_option("--out", args->out, "Sweep directory")->required();

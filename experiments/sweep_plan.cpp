@@ -19,6 +19,7 @@ const char* to_string(RunState state) {
   switch (state) {
     case RunState::New: return "new";
     case RunState::Interrupted: return "interrupted";
+    case RunState::Running: return "running";
     case RunState::Finished: return "finished";
   }
   return "?";
@@ -26,8 +27,15 @@ const char* to_string(RunState state) {
 
 RunState run_state(const fs::path& run_dir) {
   if (fs::exists(run_dir / "summary.json")) return RunState::Finished;
-  if (fs::exists(run_dir / "config.toml")) return RunState::Interrupted;
-  return RunState::New;
+  if (!fs::exists(run_dir / "config.toml")) return RunState::New;
+  return run_directory_in_use(run_dir) ? RunState::Running : RunState::Interrupted;
+}
+
+std::vector<std::string> train_command(const SweepRun& run, RunState state, const fs::path& program) {
+  if (state == RunState::Interrupted || state == RunState::Running) {
+    return {program.string(), "train", "--resume", run.dir.string()};
+  }
+  return {program.string(), "train", "--config", run.config_file.string(), "--out", run.dir.string()};
 }
 
 std::optional<RunSummary> readable_run_summary(const fs::path& run_dir) {
@@ -60,13 +68,11 @@ std::vector<SweepRun> plan_sweep(const std::vector<PlannedRun>& runs, const fs::
     entry.state = run_state(entry.dir);
     if (run.cost) entry.cost_to_go = *run.cost;
     if (entry.state == RunState::Finished) entry.summary = readable_run_summary(entry.dir);
-    if (entry.state == RunState::Interrupted) {
+    if (entry.state == RunState::Interrupted || entry.state == RunState::Running) {
       entry.checkpoint_env_step = checkpoint_env_step(entry.dir);
       if (run.cost) entry.cost_to_go = remaining_run_cost(*run.cost, run.prepared.settings, entry.checkpoint_env_step);
-      entry.argv = {binary.string(), "train", "--resume", entry.dir.string()};
-    } else {
-      entry.argv = {binary.string(), "train", "--config", entry.config_file.string(), "--out", entry.dir.string()};
     }
+    entry.argv = train_command(entry, entry.state, binary);
     sweep.push_back(std::move(entry));
   }
   order_seed_by_seed(sweep);
@@ -74,11 +80,11 @@ std::vector<SweepRun> plan_sweep(const std::vector<PlannedRun>& runs, const fs::
 }
 
 void order_seed_by_seed(std::vector<SweepRun>& sweep) {
-  // Each run's place within its (task, method, variant): finished runs first, then interrupted,
-  // then new ones, each in the preset's order.
+  // Each run's place within its (task, method, variant): finished runs first, then those another
+  // process trains, then interrupted, then new ones, each in the preset's order.
   std::map<std::tuple<std::string, std::string, std::string>, int> taken;
   std::vector<int> place(sweep.size());
-  for (const RunState state : {RunState::Finished, RunState::Interrupted, RunState::New}) {
+  for (const RunState state : {RunState::Finished, RunState::Running, RunState::Interrupted, RunState::New}) {
     for (std::size_t i = 0; i < sweep.size(); ++i) {
       if (sweep[i].state != state) continue;
       const TrainerSettings& s = sweep[i].plan.prepared.settings;

@@ -6,9 +6,10 @@
 //                            summary.json, log.txt: the child's stdout and stderr)
 //   DIR/logs/<run>.log       a fresh run's output while it runs: `train --out` wants an empty
 //                            directory, so the log moves into DIR/<run>/log.txt when it ends
-// A run is finished when DIR/<run>/summary.json exists (skipped), interrupted when
-// DIR/<run>/config.toml exists without it (continued with `train --resume DIR/<run>`), new
-// otherwise (`train --config DIR/configs/<run>.toml --out DIR/<run>`).
+// A run is finished when DIR/<run>/summary.json exists (skipped), running when another process
+// trains into DIR/<run> now (holds its lock, core/trainer/checkpoint.h: skipped, left to that
+// process), interrupted when DIR/<run>/config.toml exists without either (continued with `train
+// --resume DIR/<run>`), new otherwise (`train --config DIR/configs/<run>.toml --out DIR/<run>`).
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -20,7 +21,7 @@
 
 namespace skipframe {
 
-enum class RunState { New, Interrupted, Finished };
+enum class RunState { New, Interrupted, Running, Finished };
 const char* to_string(RunState state);
 
 struct SweepRun {
@@ -29,7 +30,7 @@ struct SweepRun {
   std::filesystem::path config_file;  // DIR/configs/<run>.toml
   std::filesystem::path fresh_log;    // DIR/logs/<run>.log
   RunState state = RunState::New;
-  std::int64_t checkpoint_env_step = 0;  // interrupted runs: the env step of their checkpoint (0: none)
+  std::int64_t checkpoint_env_step = 0;  // interrupted and running runs: their checkpoint's env step (0: none)
   RunCost cost_to_go;                 // plan.cost less what the checkpoint has done (cost_model.h)
   std::optional<RunSummary> summary;  // finished runs: their summary.json, when it can be read
   std::vector<std::string> argv;      // the child's command line, argv[0] the program
@@ -37,6 +38,10 @@ struct SweepRun {
 
 // The state of a run directory, by the rule above.
 RunState run_state(const std::filesystem::path& run_dir);
+
+// The child's command line that continues `run` from `state` (argv[0]: `program`): `train
+// --resume` for a run that has a directory (interrupted or running), `train --config --out` else.
+std::vector<std::string> train_command(const SweepRun& run, RunState state, const std::filesystem::path& program);
 
 // RUN/summary.json (read_run_summary), std::nullopt when it is missing or cannot be read: for
 // what a sweep prints and estimates, where a broken summary is no measurement, not an error.
@@ -53,7 +58,7 @@ std::vector<SweepRun> plan_sweep(const std::vector<PlannedRun>& runs, const std:
 
 // The order a sweep runs its runs in: interrupted runs first (they are partly done), then seed by
 // seed: every (task, method, variant) gets its next seed before any gets the one after, counting
-// the seeds it has finished, so a sweep stopped part-way leaves every method with as many seeds as
+// the seeds it has finished or another process is training, so a sweep stopped part-way leaves every method with as many seeds as
 // the others (or one fewer), not five seeds of the first method and none of the last. Stable: ties
 // keep the preset's order.
 void order_seed_by_seed(std::vector<SweepRun>& sweep);

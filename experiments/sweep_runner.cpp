@@ -45,9 +45,9 @@ void clear_for_fresh_start(const SweepRun& run) {
   if (fs::is_empty(run.dir)) fs::remove(run.dir);
 }
 
-// The log file a child writes: the run's own when its directory is in use, DIR/logs/ otherwise.
-fs::path log_file_for(const SweepRun& run) {
-  if (run.state == RunState::Interrupted) {
+// The log file a child writes: the run's own when it has a directory, DIR/logs/ otherwise.
+fs::path log_file_for(const SweepRun& run, RunState state) {
+  if (state == RunState::Interrupted) {
     // Output of a fresh attempt killed with the sweep before it could be moved.
     if (fs::exists(run.fresh_log)) append_and_remove(run.fresh_log, run.dir / "log.txt");
     return run.dir / "log.txt";
@@ -57,16 +57,16 @@ fs::path log_file_for(const SweepRun& run) {
   return run.fresh_log;
 }
 
-pid_t start_child(const SweepRun& run, const fs::path& log) {
+pid_t start_child(const std::vector<std::string>& command, const fs::path& log) {
   const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0) {
     fmt::print(stderr, "sweep: cannot open {}: {}\n", log.string(), std::strerror(errno));
     return -1;
   }
-  const std::string header = fmt::format("# skipframe sweep: {}\n", shell_line(run.argv));
+  const std::string header = fmt::format("# skipframe sweep: {}\n", shell_line(command));
   if (::write(fd, header.data(), header.size()) < 0) { /* the log is best effort */ }
   std::vector<char*> argv;
-  for (const std::string& word : run.argv) argv.push_back(const_cast<char*>(word.c_str()));
+  for (const std::string& word : command) argv.push_back(const_cast<char*>(word.c_str()));
   argv.push_back(nullptr);
   const pid_t pid = ::fork();
   if (pid == 0) {
@@ -156,13 +156,22 @@ SweepOutcome run_sweep(const std::vector<SweepRun>& runs, int jobs, double grace
     while (stop_signal() == 0 && next < total && static_cast<int>(children.size()) < jobs) {
       const std::size_t index = next++;
       const SweepRun& run = runs[index];
-      if (run_state(run.dir) == RunState::Finished) {
+      // Looked at again now: the planned state may be hours old, and other processes train too.
+      const RunState state = run_state(run.dir);
+      if (state == RunState::Finished) {
         ++outcome.skipped;
         progress(run, "finished earlier, skipped");
         continue;
       }
-      const fs::path log = log_file_for(run);
-      const pid_t pid = start_child(run, log);
+      if (state == RunState::Running) {
+        ++outcome.elsewhere;
+        progress(run, "another process is training it, skipped");
+        continue;
+      }
+      const std::vector<std::string> command =
+          state == run.state ? run.argv : train_command(run, state, fs::path(run.argv.front()));
+      const fs::path log = log_file_for(run, state);
+      const pid_t pid = start_child(command, log);
       if (pid < 0) {
         ++outcome.failed;
         progress(run, "FAILED (could not start)");
@@ -171,7 +180,7 @@ SweepOutcome run_sweep(const std::vector<SweepRun>& runs, int jobs, double grace
       // Said when it starts, not only when it ends: a run can take hours, and a sweep's output is
       // often a file (nohup, a batch job) that would otherwise stay empty until then.
       fmt::print("started {} ({}); log {}\n", run.plan.run.name,
-                 run.state == RunState::Interrupted ? "resumes from its checkpoint" : "from the start", log.string());
+                 state == RunState::Interrupted ? "resumes from its checkpoint" : "from the start", log.string());
       std::fflush(stdout);
       children.emplace(pid, Child{index, log, Stopwatch()});
     }

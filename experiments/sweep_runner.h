@@ -17,6 +17,7 @@ namespace skipframe {
 struct SweepOutcome {
   int finished = 0;     // ran to the end now
   int skipped = 0;      // finished earlier
+  int elsewhere = 0;    // skipped: another process was training them
   int failed = 0;
   bool interrupted = false;  // stopped by a signal
   int signal = 0;

@@ -9,9 +9,11 @@
 #include <array>
 #include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <thread>
 #include <vector>
 
 #include <fmt/format.h>
@@ -222,11 +224,25 @@ RunDirectoryLock::RunDirectoryLock(const fs::path& run_dir) {
   const fs::path file = run_dir / "config.toml";
   fd_ = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd_ < 0) usage_error("cannot lock {}: {}", file.string(), std::strerror(errno));
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    ::close(fd_);
-    fd_ = -1;
-    usage_error("{} is in use: another skipframe process is training into it", run_dir.string());
+  // A few tries: a `sweep` checking whether the run is in use holds a shared lock for an instant.
+  constexpr int kTries = 20;
+  for (int attempt = 1; ::flock(fd_, LOCK_EX | LOCK_NB) != 0; ++attempt) {
+    if (errno != EWOULDBLOCK || attempt == kTries) {
+      ::close(fd_);
+      fd_ = -1;
+      usage_error("{} is in use: another skipframe process is training into it", run_dir.string());
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
+}
+
+bool run_directory_in_use(const fs::path& run_dir) {
+  const fs::path file = run_dir / "config.toml";
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool held = ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  ::close(fd);  // releases the shared lock, if it was taken
+  return held;
 }
 
 RunDirectoryLock::~RunDirectoryLock() {

@@ -54,7 +54,8 @@ nlohmann::json read_checkpoint_manifest(const std::filesystem::path& checkpoint_
 void remove_checkpoint_temporaries(const std::filesystem::path& run_dir);
 
 // An exclusive advisory lock (flock) on RUN/config.toml for as long as the object lives, so two
-// processes never train into one run directory. A held lock is a UsageError; the kernel releases
+// processes never train into one run directory. A lock held for more than a second is a
+// UsageError (shorter holds are run_directory_in_use's checks, waited out); the kernel releases
 // it when the process dies, however it dies.
 class RunDirectoryLock {
  public:
@@ -66,5 +67,10 @@ class RunDirectoryLock {
  private:
   int fd_ = -1;
 };
+
+// Whether another process holds RUN's RunDirectoryLock, i.e. is training into RUN now: false when
+// RUN/config.toml is missing. It takes a shared lock for an instant, which a RunDirectoryLock being
+// taken at that moment waits out.
+bool run_directory_in_use(const std::filesystem::path& run_dir);
 
 }  // namespace skipframe

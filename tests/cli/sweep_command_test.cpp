@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "core/machine_description.h"
+#include "core/trainer/checkpoint.h"
 #include "tests/cli/program_runner.h"
 
 namespace skipframe {
@@ -226,6 +227,41 @@ TEST(SweepCommand, AFailingRunDoesNotStopTheOthersAndFailsTheSweep) {
   EXPECT_TRUE(fs::exists(dir / "cartpole-swingup__sac__states__s1" / "summary.json"));
   EXPECT_NE(slurp(dir / "cartpole-swingup__sac__pixels__s1" / "log.txt").find("train --resume"), std::string::npos);
   EXPECT_NE(result.err.find("1 run(s) failed"), std::string::npos) << result.err;
+}
+
+TEST(SweepCommand, ARunAnotherProcessTrainsIsLeftToIt) {
+  const fs::path dir = fs::path(fresh_temp_dir("sweep_running")) / "out";
+  const fs::path busy = dir / "cartpole-swingup__sac__pixels__s1";
+  fs::create_directories(busy);
+  std::ofstream(busy / "config.toml") << "# a run's settings\n";
+  {
+    const RunDirectoryLock other_trainer(busy);  // as `train` holds it while it trains
+    const auto dry = run_skipframe("sweep " + kTwoSmokeRuns + " --dry-run --out " + dir.string());
+    ASSERT_EQ(dry.exit_status, 0) << dry.err;
+    EXPECT_NE(dry.out.find("(0 finished earlier, 1 training in another process)"), std::string::npos) << dry.out;
+    EXPECT_NE(dry.out.find("cartpole-swingup__sac__pixels__s1  running"), std::string::npos) << dry.out;
+    EXPECT_NE(dry.out.find("(skipped: another process is training it"), std::string::npos) << dry.out;
+    const auto slurm = run_skipframe("sweep " + kTwoSmokeRuns + " --slurm --slurm-no-submit --out " + dir.string());
+    ASSERT_EQ(slurm.exit_status, 0) << slurm.err;
+    EXPECT_NE(slurp(dir / "slurm" / "job.sbatch").find("#SBATCH --array=0-0\n"), std::string::npos) << "one task: the free run";
+
+    const auto sweep = run_skipframe("sweep " + kTwoSmokeRuns + " --jobs 1 --out " + dir.string());
+    EXPECT_EQ(sweep.exit_status, 0) << sweep.out << sweep.err;
+    EXPECT_NE(sweep.out.find("cartpole-swingup__sac__pixels__s1: another process is training it, skipped"),
+              std::string::npos)
+        << sweep.out;
+    EXPECT_NE(sweep.out.find("cartpole-swingup__sac__states__s1: finished in"), std::string::npos) << sweep.out;
+    EXPECT_NE(sweep.out.find("1 finished now, 0 finished earlier, 1 left to another process, 0 failed"),
+              std::string::npos)
+        << sweep.out;
+    EXPECT_EQ(slurp(busy / "config.toml"), "# a run's settings\n") << "the busy run is not touched";
+    EXPECT_FALSE(fs::exists(busy / "log.txt"));
+  }
+  // Once that process has stopped, the next sweep continues the run.
+  const auto after = run_skipframe("sweep " + kTwoSmokeRuns + " --dry-run --out " + dir.string());
+  ASSERT_EQ(after.exit_status, 0) << after.err;
+  EXPECT_NE(after.out.find("cartpole-swingup__sac__pixels__s1  interrupted"), std::string::npos) << after.out;
+  EXPECT_NE(after.out.find("train --resume " + busy.string()), std::string::npos) << after.out;
 }
 
 TEST(SweepCommand, SigtermStopsTheChildrenAndTheSweep) {
