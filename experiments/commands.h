@@ -15,6 +15,7 @@ void add_report_command(CLI::App& app);
 void add_presets_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 void add_probe_command(CLI::App& app);
+void add_eval_command(CLI::App& app);
 void add_bench_env_command(CLI::App& bench);
 void add_bench_buffer_command(CLI::App& bench);
 void add_bench_update_command(CLI::App& bench);

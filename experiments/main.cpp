@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   skipframe::add_presets_command(app);
   skipframe::add_sweep_command(app);
   skipframe::add_probe_command(app);
+  skipframe::add_eval_command(app);
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks that print numbers and write JSON");
   bench->require_subcommand(1);
   skipframe::add_bench_env_command(*bench);

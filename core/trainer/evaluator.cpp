@@ -3,10 +3,24 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <utility>
 
 #include "buffers/observation_stacker.h"
 
 namespace skipframe {
+
+std::uint32_t evaluation_seed(std::int64_t run_seed) {
+  constexpr std::uint32_t kOffset = 100000;
+  return static_cast<std::uint32_t>(run_seed) + kOffset;
+}
+
+std::unique_ptr<VideoWriter> open_evaluation_video(const std::filesystem::path& path, const EnvSpec& spec,
+                                                   int render_size, int action_repeat, const VideoEncoder& encoder) {
+  const int width = spec.image_width > 0 ? spec.image_width : render_size;
+  const int height = spec.image_height > 0 ? spec.image_height : render_size;
+  return std::make_unique<VideoWriter>(path, width, height, 1.0 / (spec.control_timestep * action_repeat), encoder);
+}
+
 EvaluationResult evaluate(Agent& agent, Env& env, int action_repeat, int frame_stack, int episodes,
                           std::uint32_t seed, const FrameRecorder& record) {
   ActionRepeat repeat(env, action_repeat);
@@ -48,6 +62,7 @@ EvaluationResult evaluate(Agent& agent, Env& env, int action_repeat, int frame_s
   const auto [low, high] = std::minmax_element(returns.begin(), returns.end());
   result.return_min = *low;
   result.return_max = *high;
+  result.returns = std::move(returns);
   return result;
 }
 

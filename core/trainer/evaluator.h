@@ -2,9 +2,13 @@
 // Evaluation: episodes on a separate environment instance with the deterministic (mean) action,
 // rendering decision frames only.
 #include <cstdint>
+#include <filesystem>
 #include <functional>
+#include <memory>
+#include <vector>
 
 #include "agents/agent.h"
+#include "core/video_writer.h"
 #include "envs/action_repeat.h"
 #include "envs/dmc_env.h"
 
@@ -16,7 +20,12 @@ struct EvaluationResult {
   double return_std = 0.0;  // population std over episodes
   double return_min = 0.0;
   double return_max = 0.0;
+  std::vector<double> returns;  // each episode's, in order
 };
+
+// The env seed of a run's evaluations: apart from its training env's (the run's seed), and the
+// same at every evaluation, so `skipframe eval` on a checkpoint replays the run's own evaluation.
+std::uint32_t evaluation_seed(std::int64_t run_seed);
 
 // Runs `episodes` full episodes. The environment is reseeded with `seed` first, so every
 // evaluation of a run starts from the same initial states (comparable over training, and
@@ -29,5 +38,10 @@ struct EvaluationResult {
 using FrameRecorder = std::function<void(const std::uint8_t* chw)>;
 EvaluationResult evaluate(Agent& agent, Env& env, int action_repeat, int frame_stack, int episodes,
                           std::uint32_t seed, const FrameRecorder& record = {});
+
+// A video of what `evaluate` records: decision frames at the rate the agent decides, the size of
+// the env's frames (state observations have none in the spec: env.render_size, `render_size`).
+std::unique_ptr<VideoWriter> open_evaluation_video(const std::filesystem::path& path, const EnvSpec& spec,
+                                                   int render_size, int action_repeat, const VideoEncoder& encoder);
 
 }  // namespace skipframe

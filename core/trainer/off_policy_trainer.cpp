@@ -31,8 +31,8 @@
 namespace skipframe {
 namespace {
 
-// Separate, fixed streams per purpose, so that changing one consumer never shifts another.
-constexpr std::uint32_t kEvalSeedOffset = 100000;
+// Separate, fixed streams per purpose, so that changing one consumer never shifts another (the
+// evaluation env's seed: evaluation_seed, evaluator.h).
 constexpr std::uint32_t kSeedActionStream = 1;
 constexpr std::uint64_t kSamplingStream = 2;
 constexpr std::uint64_t kProbeStream = 3;
@@ -405,16 +405,11 @@ void OffPolicyTrainer::run_evaluation() {
     const EnvSpec& spec = eval_env_->spec();
     std::filesystem::create_directories(run_dir_ / "videos");
     video_path = run_dir_ / "videos" / fmt::format("eval_{}.mp4", c.env_steps);
-    // State observations have no image size in the spec: the env renders at env.render_size.
-    const int width = spec.image_width > 0 ? spec.image_width : s.render_size;
-    const int height = spec.image_height > 0 ? spec.image_height : s.render_size;
-    // Decision frames, at the rate the agent decides.
-    video = std::make_unique<VideoWriter>(video_path, width, height, 1.0 / (spec.control_timestep * s.action_repeat),
-                                          *video_encoder_);
+    video = open_evaluation_video(video_path, spec, s.render_size, s.action_repeat, *video_encoder_);
     record = [&video](const std::uint8_t* chw) { video->add_frame_chw(chw); };
   }
   const EvaluationResult result = evaluate(agent_, *eval_env_, s.action_repeat, s.frame_stack, s.eval_episodes,
-                                           static_cast<std::uint32_t>(s.seed) + kEvalSeedOffset, record);
+                                           evaluation_seed(s.seed), record);
   if (video && video->frames() > 0) {
     try {
       video->finish();
