@@ -10,14 +10,11 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
-#include "agents/torch_runtime.h"
-#include "core/config.h"
 #include "core/errors.h"
-#include "core/trainer/checkpoint.h"
 #include "core/trainer/evaluator.h"
 #include "core/video_writer.h"
+#include "experiments/checkpoint_agent.h"
 #include "experiments/commands.h"
-#include "experiments/training_run.h"
 
 namespace skipframe {
 namespace {
@@ -33,14 +30,7 @@ struct EvalArgs {
 };
 
 void run_eval_command(const EvalArgs& args) {
-  const fs::path dir(args.run);
-  if (!fs::is_directory(dir)) usage_error("--run {}: no such directory", args.run);
-  const std::optional<fs::path> checkpoint = find_checkpoint(dir);
-  if (!checkpoint) {
-    usage_error("--run {}: the run has no checkpoint to evaluate (one is written every run.checkpoint_every env "
-                "steps and at the end)",
-                args.run);
-  }
+  const fs::path checkpoint = checkpoint_of_run(args.run, "evaluate");
   if (args.episodes && *args.episodes < 1) usage_error("--episodes {} is out of range: it must be >= 1", *args.episodes);
   if (args.seed && (*args.seed < 0 || *args.seed > 0xFFFFFFFFLL)) {
     usage_error("--seed {} is out of range: it must be in [0, 4294967295]", *args.seed);
@@ -54,24 +44,22 @@ void run_eval_command(const EvalArgs& args) {
     encoder = find_video_encoder();  // a missing ffmpeg is refused before the agent is loaded
   }
 
-  const PreparedRun run = prepare_run(Config::load_file(*checkpoint / "config.toml"));
-  const TrainerSettings& settings = run.settings;
-  apply_torch_runtime({settings.device, settings.threads});
-  const auto env = make_env(settings.task, env_options_for(settings));
-  Method method = build_method(run, env->spec());
-  method.agent->load((*checkpoint / "agent.pt").string());
-  const std::int64_t env_step = read_checkpoint_manifest(*checkpoint).value("env_step", std::int64_t{0});
+  const CheckpointAgent loaded = load_checkpoint_agent(checkpoint);
+  const TrainerSettings& settings = loaded.run.settings;
+  DmcEnv& env = *loaded.env;
+  Agent& agent = *loaded.method.agent;
+  const std::int64_t env_step = loaded.env_step;
 
   const int episodes = args.episodes ? *args.episodes : settings.eval_episodes;
   const std::uint32_t seed = args.seed ? static_cast<std::uint32_t>(*args.seed) : evaluation_seed(settings.seed);
   std::unique_ptr<VideoWriter> video;
   FrameRecorder record;
   if (encoder) {
-    video = open_evaluation_video(args.video, env->spec(), settings.render_size, settings.action_repeat, *encoder);
+    video = open_evaluation_video(args.video, env.spec(), settings.render_size, settings.action_repeat, *encoder);
     record = [&video](const std::uint8_t* chw) { video->add_frame_chw(chw); };
   }
   const EvaluationResult result =
-      evaluate(*method.agent, *env, settings.action_repeat, settings.frame_stack, episodes, seed, record);
+      evaluate(agent, env, settings.action_repeat, settings.frame_stack, episodes, seed, record);
   if (video) video->finish();
 
   if (args.json) {

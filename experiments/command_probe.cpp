@@ -8,15 +8,12 @@
 #include <filesystem>
 
 #include "agents/relabeler_registry.h"
-#include "agents/torch_runtime.h"
 #include "buffers/replay_store.h"
-#include "core/config.h"
 #include "core/errors.h"
 #include "core/text_table.h"
-#include "core/trainer/checkpoint.h"
 #include "core/trainer/pseudo_action_probe.h"
+#include "experiments/checkpoint_agent.h"
 #include "experiments/commands.h"
-#include "experiments/training_run.h"
 
 namespace skipframe {
 namespace {
@@ -34,31 +31,22 @@ std::string error_text(const std::optional<double>& value) {
 }
 
 void run_probe_command(const ProbeArgs& args) {
-  const std::filesystem::path dir(args.run);
-  if (!std::filesystem::is_directory(dir)) usage_error("--run {}: no such directory", args.run);
-  const std::optional<std::filesystem::path> checkpoint = find_checkpoint(dir);
-  if (!checkpoint) {
-    usage_error("--run {}: the run has no checkpoint to probe (one is written every run.checkpoint_every env steps "
-                "and at the end)",
-                args.run);
-  }
+  const std::filesystem::path checkpoint = checkpoint_of_run(args.run, "probe");
   if (args.samples < 1) usage_error("--samples {} is out of range: it must be >= 1", args.samples);
   if (args.pixel_samples < 0) usage_error("--pixel-samples {} is out of range: it must be >= 0", args.pixel_samples);
 
-  const PreparedRun run = prepare_run(Config::load_file(*checkpoint / "config.toml"));
-  const TrainerSettings& settings = run.settings;
-  apply_torch_runtime({settings.device, settings.threads});
-  const auto env = make_env(settings.task, env_options_for(settings));
-  Method method = build_method(run, env->spec());
-  method.agent->load((*checkpoint / "agent.pt").string());
-  ReplayStore store(trainer_replay_options(settings, env->spec(), method.relabeler->uses_skipped_frames()));
-  store.load(*checkpoint / "replay.bin");
+  const CheckpointAgent loaded = load_checkpoint_agent(checkpoint);
+  const TrainerSettings& settings = loaded.run.settings;
+  DmcEnv& env = *loaded.env;
+  const Method& method = loaded.method;
+  ReplayStore store(trainer_replay_options(settings, env.spec(), method.relabeler->uses_skipped_frames()));
+  store.load(checkpoint / "replay.bin");
 
   ProbeOptions options;
   options.samples = args.samples;
   options.pixel_samples = args.pixel_samples;
   options.seed = args.seed;
-  const ProbeResult result = probe_pseudo_actions(store, *env, *method.agent, options);
+  const ProbeResult result = probe_pseudo_actions(store, env, *method.agent, options);
 
   if (args.json) {
     nlohmann::json json = probe_json(result);
