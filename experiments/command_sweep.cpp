@@ -114,10 +114,13 @@ void run_sweep_command(const SweepArgs& args) {
   if (args.dry_run) {
     for (const SweepRun& run : sweep) {
       const bool started = run.state == RunState::Interrupted || run.state == RunState::Running;
-      const std::string estimate =
-          started ? fmt::format("est. {} to go of {} (checkpoint at env step {})", hours_text(run.cost_to_go.total_s()),
-                                hours_text(run.plan.cost->total_s()), run.checkpoint_env_step)
-                  : fmt::format("est. {}", hours_text(run.plan.cost->total_s()));
+      const std::string progress =
+          run.state == RunState::Running
+              ? fmt::format("at env step {}, checkpoint at {}", run.logged_env_step, run.checkpoint_env_step)
+              : fmt::format("checkpoint at env step {}", run.checkpoint_env_step);
+      const std::string estimate = started ? fmt::format("est. {} to go of {} ({})", hours_text(run.cost_to_go.total_s()),
+                                                         hours_text(run.plan.cost->total_s()), progress)
+                                           : fmt::format("est. {}", hours_text(run.plan.cost->total_s()));
       const std::string next = run.state == RunState::Finished ? finished_text(run.summary, this_machine)
                                : run.state == RunState::Running
                                    ? "(skipped: another process is training it; a sweep after it stops continues it)"

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
+#include "core/csv_table.h"
 #include "core/errors.h"
 #include "core/trainer/checkpoint.h"
 
@@ -56,6 +57,18 @@ std::int64_t checkpoint_env_step(const fs::path& run_dir) {
   }
 }
 
+std::int64_t logged_env_step(const fs::path& run_dir) {
+  try {
+    CsvTable table = CsvTable::read(run_dir / "train.csv");
+    // A row still being written (no newline yet) is not a row.
+    if (table.last_row_unterminated()) table.drop_last_row();
+    if (table.row_count() == 0) return 0;
+    return std::max<std::int64_t>(0, table.integer(table.row_count() - 1, table.column("env_step")));
+  } catch (const UsageError&) {
+    return 0;  // missing, empty or unreadable: no progress to show
+  }
+}
+
 std::vector<SweepRun> plan_sweep(const std::vector<PlannedRun>& runs, const fs::path& out, const fs::path& binary) {
   const fs::path root = fs::absolute(out).lexically_normal();
   std::vector<SweepRun> sweep;
@@ -70,7 +83,13 @@ std::vector<SweepRun> plan_sweep(const std::vector<PlannedRun>& runs, const fs::
     if (entry.state == RunState::Finished) entry.summary = readable_run_summary(entry.dir);
     if (entry.state == RunState::Interrupted || entry.state == RunState::Running) {
       entry.checkpoint_env_step = checkpoint_env_step(entry.dir);
-      if (run.cost) entry.cost_to_go = remaining_run_cost(*run.cost, run.prepared.settings, entry.checkpoint_env_step);
+      // A resume starts at the checkpoint; a running process goes on from where it has got to.
+      std::int64_t done = entry.checkpoint_env_step;
+      if (entry.state == RunState::Running) {
+        entry.logged_env_step = logged_env_step(entry.dir);
+        done = std::max(done, entry.logged_env_step);
+      }
+      if (run.cost) entry.cost_to_go = remaining_run_cost(*run.cost, run.prepared.settings, done);
     }
     entry.argv = train_command(entry, entry.state, binary);
     sweep.push_back(std::move(entry));

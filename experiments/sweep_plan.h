@@ -31,7 +31,9 @@ struct SweepRun {
   std::filesystem::path fresh_log;    // DIR/logs/<run>.log
   RunState state = RunState::New;
   std::int64_t checkpoint_env_step = 0;  // interrupted and running runs: their checkpoint's env step (0: none)
-  RunCost cost_to_go;                 // plan.cost less what the checkpoint has done (cost_model.h)
+  std::int64_t logged_env_step = 0;      // running runs: the env step of train.csv's last row (0: none)
+  RunCost cost_to_go;                 // plan.cost less what is done (cost_model.h): up to the checkpoint,
+                                      // or for a running run up to its last train.csv row
   std::optional<RunSummary> summary;  // finished runs: their summary.json, when it can be read
   std::vector<std::string> argv;      // the child's command line, argv[0] the program
 };
@@ -50,6 +52,10 @@ std::optional<RunSummary> readable_run_summary(const std::filesystem::path& run_
 // The env step RUN/checkpoint's manifest records (read_checkpoint_manifest), 0 when there is none or it
 // cannot be read (for estimates only: the files are not hashed and nothing is loaded).
 std::int64_t checkpoint_env_step(const std::filesystem::path& run_dir);
+
+// The env step of RUN/train.csv's last complete row, 0 when there is none or it cannot be read
+// (for estimates only: where a run another process trains has got to, past its checkpoint).
+std::int64_t logged_env_step(const std::filesystem::path& run_dir);
 
 // Lays out `runs` under `out` (absolute paths), with `binary` as the program the children run,
 // in the order order_seed_by_seed gives them.

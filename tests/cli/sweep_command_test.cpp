@@ -234,12 +234,14 @@ TEST(SweepCommand, ARunAnotherProcessTrainsIsLeftToIt) {
   const fs::path busy = dir / "cartpole-swingup__sac__pixels__s1";
   fs::create_directories(busy);
   std::ofstream(busy / "config.toml") << "# a run's settings\n";
+  std::ofstream(busy / "train.csv") << "env_step,agent_step\n1000,125\n2000,250\n";
   {
     const RunDirectoryLock other_trainer(busy);  // as `train` holds it while it trains
     const auto dry = run_skipframe("sweep " + kTwoSmokeRuns + " --dry-run --out " + dir.string());
     ASSERT_EQ(dry.exit_status, 0) << dry.err;
     EXPECT_NE(dry.out.find("(0 finished earlier, 1 training in another process)"), std::string::npos) << dry.out;
     EXPECT_NE(dry.out.find("cartpole-swingup__sac__pixels__s1  running"), std::string::npos) << dry.out;
+    EXPECT_NE(dry.out.find("(at env step 2000, checkpoint at 0)"), std::string::npos) << dry.out;
     EXPECT_NE(dry.out.find("(skipped: another process is training it"), std::string::npos) << dry.out;
     const auto slurm = run_skipframe("sweep " + kTwoSmokeRuns + " --slurm --slurm-no-submit --out " + dir.string());
     ASSERT_EQ(slurm.exit_status, 0) << slurm.err;
@@ -255,6 +257,7 @@ TEST(SweepCommand, ARunAnotherProcessTrainsIsLeftToIt) {
               std::string::npos)
         << sweep.out;
     EXPECT_EQ(slurp(busy / "config.toml"), "# a run's settings\n") << "the busy run is not touched";
+    EXPECT_EQ(slurp(busy / "train.csv"), "env_step,agent_step\n1000,125\n2000,250\n");
     EXPECT_FALSE(fs::exists(busy / "log.txt"));
   }
   // Once that process has stopped, the next sweep continues the run.

@@ -73,8 +73,16 @@ TEST(RunningRuns, AHeldLockMakesARunRunningAndItsReleaseInterrupted) {
     EXPECT_EQ(sweep[0].checkpoint_env_step, 30000);
     EXPECT_EQ(sweep[0].argv, (std::vector<std::string>{"/bin/sf", "train", "--resume", run.string()}))
         << "what continues it once that process stops";
+    EXPECT_EQ(sweep[0].logged_env_step, 0) << "no train.csv yet";
     EXPECT_EQ(sweep[1].state, RunState::New);
+    // Where the other process has got to: train.csv's last complete row, not a line still being written.
+    std::ofstream(run / "train.csv") << "env_step,agent_step\n1000,125\n45000,5625\n46";
+    EXPECT_EQ(logged_env_step(run), 45000);
+    EXPECT_EQ(plan_sweep({planned("cartpole-swingup__sac__s1", 1)}, out, "/bin/sf")[0].logged_env_step, 45000);
   }
+  EXPECT_EQ(logged_env_step(out / "not_started"), 0);
+  std::ofstream(run / "train.csv") << "not,a\ntable";
+  EXPECT_EQ(logged_env_step(run), 0) << "unreadable: no progress, not an error";
   EXPECT_FALSE(run_directory_in_use(run)) << "the lock goes with its holder";
   EXPECT_EQ(run_state(run), RunState::Interrupted);
 }
