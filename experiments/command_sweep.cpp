@@ -125,8 +125,8 @@ void run_sweep_command(const SweepArgs& args) {
                                : run.state == RunState::Running
                                    ? "(skipped: another process is training it; a sweep after it stops continues it)"
                                    : shell_line(run.argv);
-      fmt::print("{}  {}  {} thread(s), {}\n  {}\n", run.plan.run.name, to_string(run.state),
-                 run.plan.prepared.settings.threads, estimate, next);
+      fmt::print("{}  {}  {} thread(s), {}\n  {}\n", run.plan.run.name, to_string(run.state), run.threads, estimate,
+                 next);
     }
     return;
   }

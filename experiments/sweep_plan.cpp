@@ -69,6 +69,14 @@ std::int64_t logged_env_step(const fs::path& run_dir) {
   }
 }
 
+int recorded_run_threads(const fs::path& run_dir, int fallback) {
+  try {
+    return static_cast<int>(Config::load_file(run_dir / "config.toml").get_int("run.threads", fallback));
+  } catch (const UsageError&) {
+    return fallback;
+  }
+}
+
 std::vector<SweepRun> plan_sweep(const std::vector<PlannedRun>& runs, const fs::path& out, const fs::path& binary) {
   const fs::path root = fs::absolute(out).lexically_normal();
   std::vector<SweepRun> sweep;
@@ -81,7 +89,9 @@ std::vector<SweepRun> plan_sweep(const std::vector<PlannedRun>& runs, const fs::
     entry.state = run_state(entry.dir);
     if (run.cost) entry.cost_to_go = *run.cost;
     if (entry.state == RunState::Finished) entry.summary = readable_run_summary(entry.dir);
+    entry.threads = run.prepared.settings.threads;
     if (entry.state == RunState::Interrupted || entry.state == RunState::Running) {
+      entry.threads = recorded_run_threads(entry.dir, entry.threads);
       entry.checkpoint_env_step = checkpoint_env_step(entry.dir);
       // A resume starts at the checkpoint; a running process goes on from where it has got to.
       std::int64_t done = entry.checkpoint_env_step;

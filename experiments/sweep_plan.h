@@ -32,6 +32,8 @@ struct SweepRun {
   RunState state = RunState::New;
   std::int64_t checkpoint_env_step = 0;  // interrupted and running runs: their checkpoint's env step (0: none)
   std::int64_t logged_env_step = 0;      // running runs: the env step of train.csv's last row (0: none)
+  int threads = 1;                    // LibTorch threads it trains with: the plan's, or for a run already
+                                      // started its own config.toml's (`train --resume` keeps a run's settings)
   RunCost cost_to_go;                 // plan.cost less what is done (cost_model.h): up to the checkpoint,
                                       // or for a running run up to its last train.csv row
   std::optional<RunSummary> summary;  // finished runs: their summary.json, when it can be read
@@ -52,6 +54,10 @@ std::optional<RunSummary> readable_run_summary(const std::filesystem::path& run_
 // The env step RUN/checkpoint's manifest records (read_checkpoint_manifest), 0 when there is none or it
 // cannot be read (for estimates only: the files are not hashed and nothing is loaded).
 std::int64_t checkpoint_env_step(const std::filesystem::path& run_dir);
+
+// RUN/config.toml's run.threads (what `train --resume RUN` trains with), `fallback` when it cannot
+// be read or does not say.
+int recorded_run_threads(const std::filesystem::path& run_dir, int fallback);
 
 // The env step of RUN/train.csv's last complete row, 0 when there is none or it cannot be read
 // (for estimates only: where a run another process trains has got to, past its checkpoint).

@@ -179,8 +179,11 @@ SweepOutcome run_sweep(const std::vector<SweepRun>& runs, int jobs, double grace
       }
       // Said when it starts, not only when it ends: a run can take hours, and a sweep's output is
       // often a file (nohup, a batch job) that would otherwise stay empty until then.
-      fmt::print("started {} ({}); log {}\n", run.plan.run.name,
-                 state == RunState::Interrupted ? "resumes from its checkpoint" : "from the start", log.string());
+      fmt::print("started {} ({}, {} thread(s)); log {}\n", run.plan.run.name,
+                 state == RunState::Interrupted ? "resumes from its checkpoint" : "from the start",
+                 state == RunState::New ? run.plan.prepared.settings.threads
+                                        : recorded_run_threads(run.dir, run.plan.prepared.settings.threads),
+                 log.string());
       std::fflush(stdout);
       children.emplace(pid, Child{index, log, Stopwatch()});
     }

@@ -70,11 +70,12 @@ TEST(SweepCommand, AnInterruptedRunIsEstimatedFromItsCheckpoint) {
   // The run stopped at 80k of its 100k env steps: its seed phase and most of its training are done.
   const fs::path run = dir / "cartpole-swingup__sac__s1";
   fs::create_directories(run / "checkpoint");
-  std::ofstream(run / "config.toml") << "# a run's settings\n";
+  // Started at 3 threads: `train --resume` keeps the run's own settings, whatever this sweep's split is.
+  std::ofstream(run / "config.toml") << "# a run's settings\n[run]\nthreads = 3\n";
   std::ofstream(run / "checkpoint" / "MANIFEST.json") << R"({"format": 1, "env_step": 80000, "files": []})";
   const auto resumed = run_skipframe(sweep);
   ASSERT_EQ(resumed.exit_status, 0) << resumed.err;
-  EXPECT_NE(resumed.out.find("cartpole-swingup__sac__s1  interrupted"), std::string::npos) << resumed.out;
+  EXPECT_NE(resumed.out.find("cartpole-swingup__sac__s1  interrupted  3 thread(s)"), std::string::npos) << resumed.out;
   EXPECT_NE(resumed.out.find("to go of"), std::string::npos) << resumed.out;
   EXPECT_NE(resumed.out.find("(checkpoint at env step 80000)"), std::string::npos) << resumed.out;
   const double full = estimated_cpu_hours(fresh.out), left = estimated_cpu_hours(resumed.out);
@@ -287,7 +288,8 @@ TEST(SweepCommand, SigtermStopsTheChildrenAndTheSweep) {
   // While it runs, its output (a file here) already says what it does and where the run's log is.
   const std::string early = slurp(output + ".early");
   EXPECT_NE(early.find("of its 1 runs into " + (dir / "out").string()), std::string::npos) << early;
-  EXPECT_NE(early.find("started cartpole-swingup__sac__s1 (from the start); log " + log), std::string::npos) << early;
+  EXPECT_NE(early.find("started cartpole-swingup__sac__s1 (from the start, "), std::string::npos) << early;
+  EXPECT_NE(early.find(" thread(s)); log " + log), std::string::npos) << early;
 }
 
 TEST(SweepCommand, SlurmNoSubmitWritesAJobArrayWithOneTaskPerRun) {
