@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <thread>
@@ -109,6 +110,24 @@ void run_sweep_command(const SweepArgs& args) {
              preset.name, sweep.size(), preset.runs.size(), args.out, finished, elsewhere,
              args.slurm ? "as a Slurm job array" : fmt::format("{} at a time", args.jobs), remaining_s / 3600);
   if (!args.slurm) fmt::print("  ({})\n", calibration_text(calibration));
+  // Resumed runs keep the threads they started with, whatever this sweep's split: the runs that
+  // start together can then ask for more threads than there are cores, which slows every one of
+  // them (LibTorch's threads wait on each other). Said before it happens.
+  if (!args.slurm) {
+    int together = 0, threads = 0, resumed = 0;
+    for (const SweepRun& run : sweep) {
+      if (run.state == RunState::Finished || run.state == RunState::Running || together == args.jobs) continue;
+      ++together;
+      threads += run.threads;
+      if (run.state == RunState::Interrupted && run.threads != run.plan.prepared.settings.threads) ++resumed;
+    }
+    const int cores = available_cores();
+    if (resumed > 0 && threads > cores) {
+      fmt::print("  (note: the first {} run(s) to start together ask for {} threads in all, more than the {} cores "
+                 "here, as {} resumed run(s) keep the threads they started with)\n",
+                 together, threads, cores, resumed);
+    }
+  }
   std::fflush(stdout);  // before any child starts: a redirected stdout is block-buffered
 
   if (args.dry_run) {

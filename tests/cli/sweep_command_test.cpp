@@ -76,6 +76,12 @@ TEST(SweepCommand, AnInterruptedRunIsEstimatedFromItsCheckpoint) {
   const auto resumed = run_skipframe(sweep);
   ASSERT_EQ(resumed.exit_status, 0) << resumed.err;
   EXPECT_NE(resumed.out.find("cartpole-swingup__sac__s1  interrupted  3 thread(s)"), std::string::npos) << resumed.out;
+  // One run at 3 threads where this sweep would give it all the cores: more threads than cores
+  // only where there are fewer than 3 (a note), and with 3 or more cores no note.
+  cpu_set_t cores;
+  ASSERT_EQ(sched_getaffinity(0, sizeof(cores), &cores), 0);
+  EXPECT_EQ(resumed.out.find("resumed run(s) keep the threads they started with") != std::string::npos, CPU_COUNT(&cores) < 3)
+      << resumed.out;
   EXPECT_NE(resumed.out.find("to go of"), std::string::npos) << resumed.out;
   EXPECT_NE(resumed.out.find("(checkpoint at env step 80000)"), std::string::npos) << resumed.out;
   const double full = estimated_cpu_hours(fresh.out), left = estimated_cpu_hours(resumed.out);
