@@ -24,7 +24,6 @@ fs::path checkpoint_of_run(const std::string& run_dir, const std::string& purpos
 
 CheckpointAgent load_checkpoint_agent(const fs::path& checkpoint) {
   CheckpointAgent loaded;
-  loaded.checkpoint = checkpoint;
   loaded.env_step = read_checkpoint_manifest(checkpoint).value("env_step", std::int64_t{0});
   loaded.run = prepare_run(Config::load_file(checkpoint / "config.toml"));
   const TrainerSettings& settings = loaded.run.settings;

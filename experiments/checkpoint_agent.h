@@ -14,7 +14,6 @@
 namespace skipframe {
 
 struct CheckpointAgent {
-  std::filesystem::path checkpoint;  // the directory find_checkpoint gave
   std::int64_t env_step = 0;         // the env step its manifest records
   PreparedRun run;                   // from its config.toml
   std::unique_ptr<DmcEnv> env;       // built as the run's own
