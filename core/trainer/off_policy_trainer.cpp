@@ -23,6 +23,7 @@
 #include "core/trainer/checkpoint.h"
 #include "core/trainer/evaluator.h"
 #include "core/trainer/pseudo_action_probe.h"
+#include "core/trainer/trainer_settings.h"
 #include "core/version.h"
 #include "core/video_writer.h"
 #include "envs/action_repeat.h"
@@ -486,7 +487,12 @@ void OffPolicyTrainer::restore() {
 
   // Settings first: a checkpoint of other settings would load into the wrong shapes, or worse, fit.
   if (!options_.config_text.empty()) {
-    const Config saved = Config::parse(read_text_file(dir / "config.toml"), (dir / "config.toml").string());
+    // A checkpoint written before a trainer setting existed lacks its key; such a key counts as
+    // its default, so that runs begun by an older binary resume (the settings it did write must
+    // still match).
+    Config saved;
+    write_trainer_settings(TrainerSettings{}, saved);
+    saved.merge_from(Config::parse(read_text_file(dir / "config.toml"), (dir / "config.toml").string()));
     const Config current = Config::parse(options_.config_text, "config.toml");
     if (!(saved == current)) {
       usage_error("cannot resume {}: its config.toml is not the one the checkpoint was written with ({})",

@@ -6,7 +6,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cstdio>
@@ -413,6 +415,46 @@ TEST_F(FinishedStateRun, EditedConfigIsRefused) {
   const auto at = text.find("seed = 2");
   ASSERT_NE(at, std::string::npos) << text;
   text.replace(at, 8, "seed = 3");
+  std::ofstream(copy / "config.toml") << text;
+  expect_refused_in_process(copy, "run.seed");
+}
+
+// A run begun by a binary older than a trainer setting: neither its config.toml nor its
+// checkpoint's names the key. It resumes, the key counting as its default.
+TEST_F(FinishedStateRun, CheckpointOlderThanATrainerSettingResumes) {
+  const fs::path copy = unfinished_copy("older_binary");
+  for (const fs::path& file : {copy / "config.toml", copy / "checkpoint" / "config.toml"}) {
+    std::string text = slurp(file);
+    const auto at = text.find("checkpoint_every_s = ");
+    ASSERT_NE(at, std::string::npos) << text;
+    text.erase(at, text.find('\n', at) + 1 - at);
+    std::ofstream(file) << text;
+  }
+  // The manifest an older binary would have written for that config.toml.
+  const fs::path saved_config = copy / "checkpoint" / "config.toml";
+  nlohmann::json manifest = nlohmann::json::parse(slurp(copy / "checkpoint" / "MANIFEST.json"));
+  for (auto& file : manifest["files"]) {
+    if (file["name"] != "config.toml") continue;
+    file["bytes"] = fs::file_size(saved_config);
+    file["hash"] = fmt::format("{:016x}", hash_file(saved_config));
+  }
+  std::ofstream(copy / "checkpoint" / "MANIFEST.json") << manifest.dump(2);
+
+  const TrainingSummary summary = resume_run(prepare_run(Config::load_file(copy / "config.toml")), copy);
+  EXPECT_EQ(summary.env_steps, 400);
+  EXPECT_TRUE(fs::exists(copy / "summary.json"));
+}
+
+// Such a checkpoint is still refused when a setting it does name differs.
+TEST_F(FinishedStateRun, CheckpointOlderThanATrainerSettingIsRefusedWhenAnotherSettingDiffers) {
+  const fs::path copy = unfinished_copy("older_binary_edited");
+  std::string text = slurp(copy / "config.toml");
+  const auto at = text.find("checkpoint_every_s = ");
+  ASSERT_NE(at, std::string::npos) << text;
+  text.erase(at, text.find('\n', at) + 1 - at);
+  const auto seed_at = text.find("seed = 2");
+  ASSERT_NE(seed_at, std::string::npos) << text;
+  text.replace(seed_at, 8, "seed = 3");
   std::ofstream(copy / "config.toml") << text;
   expect_refused_in_process(copy, "run.seed");
 }
