@@ -419,10 +419,10 @@ TEST_F(FinishedStateRun, EditedConfigIsRefused) {
   expect_refused_in_process(copy, "run.seed");
 }
 
-// A run begun by a binary older than a trainer setting: neither its config.toml nor its
-// checkpoint's names the key. It resumes, the key counting as its default.
-TEST_F(FinishedStateRun, CheckpointOlderThanATrainerSettingResumes) {
-  const fs::path copy = unfinished_copy("older_binary");
+// Makes a run copy look begun by a binary older than run.checkpoint_every_s: neither its
+// config.toml nor its checkpoint's names the key, and the manifest is the one that binary
+// would have written for that checkpoint config.
+void written_before_checkpoint_every_s(const fs::path& copy) {
   for (const fs::path& file : {copy / "config.toml", copy / "checkpoint" / "config.toml"}) {
     std::string text = slurp(file);
     const auto at = text.find("checkpoint_every_s = ");
@@ -430,7 +430,6 @@ TEST_F(FinishedStateRun, CheckpointOlderThanATrainerSettingResumes) {
     text.erase(at, text.find('\n', at) + 1 - at);
     std::ofstream(file) << text;
   }
-  // The manifest an older binary would have written for that config.toml.
   const fs::path saved_config = copy / "checkpoint" / "config.toml";
   nlohmann::json manifest = nlohmann::json::parse(slurp(copy / "checkpoint" / "MANIFEST.json"));
   for (auto& file : manifest["files"]) {
@@ -439,19 +438,22 @@ TEST_F(FinishedStateRun, CheckpointOlderThanATrainerSettingResumes) {
     file["hash"] = fmt::format("{:016x}", hash_file(saved_config));
   }
   std::ofstream(copy / "checkpoint" / "MANIFEST.json") << manifest.dump(2);
+}
 
+// Such a run resumes, the missing key counting as its default.
+TEST_F(FinishedStateRun, CheckpointOlderThanATrainerSettingResumes) {
+  const fs::path copy = unfinished_copy("older_binary");
+  written_before_checkpoint_every_s(copy);
   const TrainingSummary summary = resume_run(prepare_run(Config::load_file(copy / "config.toml")), copy);
   EXPECT_EQ(summary.env_steps, 400);
   EXPECT_TRUE(fs::exists(copy / "summary.json"));
 }
 
-// Such a checkpoint is still refused when a setting it does name differs.
+// Such a run is still refused when a setting its checkpoint does name differs.
 TEST_F(FinishedStateRun, CheckpointOlderThanATrainerSettingIsRefusedWhenAnotherSettingDiffers) {
   const fs::path copy = unfinished_copy("older_binary_edited");
+  written_before_checkpoint_every_s(copy);
   std::string text = slurp(copy / "config.toml");
-  const auto at = text.find("checkpoint_every_s = ");
-  ASSERT_NE(at, std::string::npos) << text;
-  text.erase(at, text.find('\n', at) + 1 - at);
   const auto seed_at = text.find("seed = 2");
   ASSERT_NE(seed_at, std::string::npos) << text;
   text.replace(seed_at, 8, "seed = 3");
