@@ -116,6 +116,7 @@ TrainingSummary resume_run(const PreparedRun& run, const std::filesystem::path& 
   const RunDirectoryLock lock(dir);
   TrainerOptions options;
   options.config_text = run.config.to_toml();
+  options.resolve_saved_config = [](const Config& saved) { return prepare_run(saved).config; };
   options.resume = has_checkpoint(dir);
   if (!options.resume) {
     fmt::print(stderr, "{} has no checkpoint yet: starting the run again from scratch\n", dir.string());

@@ -42,8 +42,6 @@ std::uint64_t mix(std::uint64_t h) {
   return h;
 }
 
-std::string hex(std::uint64_t value) { return fmt::format("{:016x}", value); }
-
 }  // namespace
 
 std::uint64_t hash_file(const fs::path& path) {
@@ -88,6 +86,8 @@ std::uint64_t hash_file(const fs::path& path) {
   return h;
 }
 
+std::string manifest_hash(const fs::path& path) { return fmt::format("{:016x}", hash_file(path)); }
+
 void sync_path(const fs::path& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) usage_error("cannot open {} to flush it: {}", path.string(), std::strerror(errno));
@@ -118,7 +118,7 @@ std::uint64_t write_checkpoint(const fs::path& run_dir, const std::function<void
       sync_path(file);
       const std::uint64_t bytes = fs::file_size(file);
       total += bytes;
-      files.push_back({{"name", file.filename().string()}, {"bytes", bytes}, {"hash", hex(hash_file(file))}});
+      files.push_back({{"name", file.filename().string()}, {"bytes", bytes}, {"hash", manifest_hash(file)}});
     }
     manifest["files"] = files;
     write_file_atomically(temporary / kManifest, manifest.dump(2) + "\n");  // fsyncs the file and the directory
@@ -203,7 +203,7 @@ std::optional<fs::path> find_checkpoint(const fs::path& run_dir) {
       usage_error("{} is corrupt: {} has {} bytes, the manifest says {}", dir.string(), name, bytes,
                   file["bytes"].get<std::uint64_t>());
     }
-    if (hex(hash_file(path)) != file["hash"].get<std::string>()) {
+    if (manifest_hash(path) != file["hash"].get<std::string>()) {
       usage_error("{} is corrupt: {} does not match the hash in its manifest", dir.string(), name);
     }
   }

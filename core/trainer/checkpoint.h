@@ -29,6 +29,8 @@ inline constexpr int kCheckpointDirectoryFormat = 1;
 
 // 64-bit hash of a file's bytes (not cryptographic: it catches truncation and corruption).
 std::uint64_t hash_file(const std::filesystem::path& path);
+// hash_file as MANIFEST.json lists it: 16 lower-case hex digits.
+std::string manifest_hash(const std::filesystem::path& path);
 
 // fsync a file or a directory (UsageError naming it when that fails).
 void sync_path(const std::filesystem::path& path);

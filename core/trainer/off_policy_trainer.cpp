@@ -487,12 +487,19 @@ void OffPolicyTrainer::restore() {
 
   // Settings first: a checkpoint of other settings would load into the wrong shapes, or worse, fit.
   if (!options_.config_text.empty()) {
-    // A checkpoint written before a trainer setting existed lacks its key; such a key counts as
+    // A checkpoint written before a setting existed lacks its key; resolving it gives that key
     // its default, so that runs begun by an older binary resume (the settings it did write must
     // still match).
-    Config saved;
-    write_trainer_settings(TrainerSettings{}, saved);
-    saved.merge_from(Config::parse(read_text_file(dir / "config.toml"), (dir / "config.toml").string()));
+    const std::string saved_file = (dir / "config.toml").string();
+    Config saved = Config::parse(read_text_file(dir / "config.toml"), saved_file);
+    if (options_.resolve_saved_config) {
+      try {
+        saved = options_.resolve_saved_config(saved);
+      } catch (const UsageError& e) {
+        usage_error("cannot resume {}: the settings of its checkpoint ({}) do not resolve: {}", run_dir_.string(),
+                    saved_file, e.what());
+      }
+    }
     const Config current = Config::parse(options_.config_text, "config.toml");
     if (!(saved == current)) {
       usage_error("cannot resume {}: its config.toml is not the one the checkpoint was written with ({})",
@@ -553,6 +560,18 @@ void OffPolicyTrainer::restore() {
                                     : static_cast<std::size_t>(env_->spec().state_dim);
   const std::size_t stored = env_->spec().observation_kind == ObservationKind::Pixels ? pixels.size() : states.size();
   if (stored != per_frame * frames) usage_error("{} is corrupt: the observation stack", (dir / "trainer.bin").string());
+  // From states, the stack's newest frame is the replayed env's observation: a checkpoint whose
+  // saved stack says otherwise would hand the agent values no env produced (a NaN action at the
+  // first step). Pixel frames would need a render to compare, which replay skips.
+  if (env_->spec().observation_kind == ObservationKind::States) {
+    const float* newest = states.data() + (frames - 1) * per_frame;
+    for (std::size_t i = 0; i < per_frame; ++i) {
+      if (!(newest[i] == static_cast<float>(last.state[i]))) {
+        usage_error("{} is corrupt: its observation value {} is {}, the replayed episode's is {}",
+                    (dir / "trainer.bin").string(), i, newest[i], static_cast<float>(last.state[i]));
+      }
+    }
+  }
   for (int f = 0; f < frames; ++f) {
     TimeStep frame;
     if (env_->spec().observation_kind == ObservationKind::Pixels) {

@@ -22,6 +22,7 @@
 // phases (core/trainer/phase_times.h).
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <random>
 #include <string>
@@ -79,6 +80,11 @@ ReplayOptions trainer_replay_options(const TrainerSettings& settings, const EnvS
 struct TrainerOptions {
   bool resume = false;      // continue from RUN/checkpoint (which must exist) instead of starting
   std::string config_text;  // the run's config.toml, kept in each checkpoint and compared on resume
+  // Resolves the checkpoint's config.toml as config_text was resolved (every setting this build
+  // knows, its default where the file lacks it) before the two are compared, so that a checkpoint
+  // written before a setting existed resumes. resume_run passes prepare_run; unset, the file is
+  // compared as it is.
+  std::function<Config(const Config&)> resolve_saved_config;
 };
 
 class OffPolicyTrainer {

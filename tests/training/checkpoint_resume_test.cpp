@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -252,6 +253,16 @@ TEST(CheckpointResume, StateRunKilledAtRandomPointsEndsLikeTheUninterruptedRun) 
   check_killed_and_resumed("kill_states", state_run(), 3, 11);
 }
 
+// reacher-easy moves its target in the model at every reset, which the resume's replay must
+// redo; and the window average, whose D2 the checkpoint carries.
+TEST(CheckpointResume, ReacherStateRunKilledAtRandomPointsEndsLikeTheUninterruptedRun) {
+  Config config = state_run();
+  config.set_string("run.task", "reacher-easy");
+  config.set_string("run.method", "sac_avg");
+  config.set_int("env.action_repeat", 4);
+  check_killed_and_resumed("kill_reacher_states", config, 3, 13);
+}
+
 TEST(CheckpointResume, PixelRunKilledAtRandomPointsEndsLikeTheUninterruptedRun) {
   check_killed_and_resumed("kill_pixels", pixel_run(), 2, 12);
 }
@@ -419,46 +430,90 @@ TEST_F(FinishedStateRun, EditedConfigIsRefused) {
   expect_refused_in_process(copy, "run.seed");
 }
 
-// Makes a run copy look begun by a binary older than run.checkpoint_every_s: neither its
-// config.toml nor its checkpoint's names the key, and the manifest is the one that binary
-// would have written for that checkpoint config.
-void written_before_checkpoint_every_s(const fs::path& copy) {
-  for (const fs::path& file : {copy / "config.toml", copy / "checkpoint" / "config.toml"}) {
-    std::string text = slurp(file);
-    const auto at = text.find("checkpoint_every_s = ");
-    ASSERT_NE(at, std::string::npos) << text;
-    text.erase(at, text.find('\n', at) + 1 - at);
-    std::ofstream(file) << text;
-  }
-  const fs::path saved_config = copy / "checkpoint" / "config.toml";
+// Lists one of the checkpoint's files in its manifest as it now is, as a binary that wrote this
+// file would have: the edit is then what the checkpoint holds, not damage the manifest catches.
+void relist_checkpoint_file(const fs::path& copy, const std::string& name) {
+  const fs::path edited = copy / "checkpoint" / name;
   nlohmann::json manifest = nlohmann::json::parse(slurp(copy / "checkpoint" / "MANIFEST.json"));
   for (auto& file : manifest["files"]) {
-    if (file["name"] != "config.toml") continue;
-    file["bytes"] = fs::file_size(saved_config);
-    file["hash"] = fmt::format("{:016x}", hash_file(saved_config));
+    if (file["name"] != name) continue;
+    file["bytes"] = fs::file_size(edited);
+    file["hash"] = manifest_hash(edited);
   }
   std::ofstream(copy / "checkpoint" / "MANIFEST.json") << manifest.dump(2);
+}
+
+// Makes a run copy look begun by a binary older than the setting on `key_line` (e.g.
+// "checkpoint_every_s = "): neither its config.toml nor its checkpoint's names the key, and the
+// manifest is the one that binary would have written for that checkpoint config.
+void written_before_setting(const fs::path& copy, const std::string& key_line) {
+  for (const fs::path& file : {copy / "config.toml", copy / "checkpoint" / "config.toml"}) {
+    std::string text = slurp(file);
+    const auto at = text.find("\n" + key_line);
+    ASSERT_NE(at, std::string::npos) << text;
+    text.erase(at + 1, text.find('\n', at + 1) - at);
+    std::ofstream(file) << text;
+  }
+  relist_checkpoint_file(copy, "config.toml");
 }
 
 // Such a run resumes, the missing key counting as its default.
 TEST_F(FinishedStateRun, CheckpointOlderThanATrainerSettingResumes) {
   const fs::path copy = unfinished_copy("older_binary");
-  written_before_checkpoint_every_s(copy);
+  written_before_setting(copy, "checkpoint_every_s = ");
   const TrainingSummary summary = resume_run(prepare_run(Config::load_file(copy / "config.toml")), copy);
   EXPECT_EQ(summary.env_steps, 400);
   EXPECT_TRUE(fs::exists(copy / "summary.json"));
 }
 
+// The same for an agent setting: the checkpoint's settings are resolved as the run's are.
+TEST_F(FinishedStateRun, CheckpointOlderThanAnAgentSettingResumes) {
+  const fs::path copy = unfinished_copy("older_binary_agent");
+  written_before_setting(copy, "channels_last = ");
+  ASSERT_EQ(slurp(copy / "checkpoint" / "config.toml").find("channels_last"), std::string::npos);
+  const TrainingSummary summary = resume_run(prepare_run(Config::load_file(copy / "config.toml")), copy);
+  EXPECT_EQ(summary.env_steps, 400);
+  EXPECT_TRUE(fs::exists(copy / "summary.json"));
+}
+
+// A checkpoint whose settings this build cannot resolve is refused, naming the checkpoint's file.
+TEST_F(FinishedStateRun, CheckpointWhoseSettingsDoNotResolveIsRefused) {
+  const fs::path copy = unfinished_copy("unresolvable");
+  const fs::path saved_config = copy / "checkpoint" / "config.toml";
+  std::string text = slurp(saved_config);
+  const auto at = text.find("\nhidden_dim = ");
+  ASSERT_NE(at, std::string::npos) << text;
+  text.insert(at + 1, "no_such_setting = 1\n");
+  std::ofstream(saved_config) << text;
+  relist_checkpoint_file(copy, "config.toml");
+  expect_refused_in_process(copy, "agent.no_such_setting");
+}
+
 // Such a run is still refused when a setting its checkpoint does name differs.
 TEST_F(FinishedStateRun, CheckpointOlderThanATrainerSettingIsRefusedWhenAnotherSettingDiffers) {
   const fs::path copy = unfinished_copy("older_binary_edited");
-  written_before_checkpoint_every_s(copy);
+  written_before_setting(copy, "checkpoint_every_s = ");
   std::string text = slurp(copy / "config.toml");
   const auto seed_at = text.find("seed = 2");
   ASSERT_NE(seed_at, std::string::npos) << text;
   text.replace(seed_at, 8, "seed = 3");
   std::ofstream(copy / "config.toml") << text;
   expect_refused_in_process(copy, "run.seed");
+}
+
+// A checkpoint whose saved observation is not the one its open episode replays to (here a NaN,
+// as a stray write would leave) is refused instead of acting on it.
+TEST_F(FinishedStateRun, CheckpointWhoseObservationDisagreesWithItsEpisodeIsRefused) {
+  const fs::path copy = unfinished_copy("bad_observation");
+  const fs::path state = copy / "checkpoint" / "trainer.bin";
+  // trainer.bin ends with the observation stack; the last float is the newest frame's last value.
+  std::fstream file(state, std::ios::in | std::ios::out | std::ios::binary);
+  file.seekp(-static_cast<std::streamoff>(sizeof(float)), std::ios::end);
+  const float nan = std::nanf("");
+  file.write(reinterpret_cast<const char*>(&nan), sizeof(float));
+  file.close();
+  relist_checkpoint_file(copy, "trainer.bin");
+  expect_refused_in_process(copy, "trainer.bin is corrupt: its observation value");
 }
 
 TEST_F(FinishedStateRun, HalfWrittenCheckpointDirectoryIsIgnored) {
