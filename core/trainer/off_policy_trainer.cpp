@@ -23,7 +23,6 @@
 #include "core/trainer/checkpoint.h"
 #include "core/trainer/evaluator.h"
 #include "core/trainer/pseudo_action_probe.h"
-#include "core/trainer/trainer_settings.h"
 #include "core/version.h"
 #include "core/video_writer.h"
 #include "envs/action_repeat.h"
@@ -491,7 +490,7 @@ void OffPolicyTrainer::restore() {
     // its default, so that runs begun by an older binary resume (the settings it did write must
     // still match).
     const std::string saved_file = (dir / "config.toml").string();
-    Config saved = Config::parse(read_text_file(dir / "config.toml"), saved_file);
+    Config saved = Config::parse(read_text_file(saved_file), saved_file);
     if (options_.resolve_saved_config) {
       try {
         saved = options_.resolve_saved_config(saved);

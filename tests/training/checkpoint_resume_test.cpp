@@ -420,13 +420,18 @@ TEST_F(FinishedStateRun, TruncatedCheckpointFileIsRefused) {
   expect_refused_in_process(copy, "agent.pt has");
 }
 
+// Replaces the first `from` in `file` with `to` (a fatal failure when `file` has no `from`).
+void replace_first(const fs::path& file, const std::string& from, const std::string& to) {
+  std::string text = slurp(file);
+  const auto at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from << " not in " << file << ":\n" << text;
+  text.replace(at, from.size(), to);
+  std::ofstream(file) << text;
+}
+
 TEST_F(FinishedStateRun, EditedConfigIsRefused) {
   const fs::path copy = unfinished_copy("edited");
-  std::string text = slurp(copy / "config.toml");
-  const auto at = text.find("seed = 2");
-  ASSERT_NE(at, std::string::npos) << text;
-  text.replace(at, 8, "seed = 3");
-  std::ofstream(copy / "config.toml") << text;
+  ASSERT_NO_FATAL_FAILURE(replace_first(copy / "config.toml", "seed = 2", "seed = 3"));
   expect_refused_in_process(copy, "run.seed");
 }
 
@@ -460,7 +465,7 @@ void written_before_setting(const fs::path& copy, const std::string& key_line) {
 // Such a run resumes, the missing key counting as its default.
 TEST_F(FinishedStateRun, CheckpointOlderThanATrainerSettingResumes) {
   const fs::path copy = unfinished_copy("older_binary");
-  written_before_setting(copy, "checkpoint_every_s = ");
+  ASSERT_NO_FATAL_FAILURE(written_before_setting(copy, "checkpoint_every_s = "));
   const TrainingSummary summary = resume_run(prepare_run(Config::load_file(copy / "config.toml")), copy);
   EXPECT_EQ(summary.env_steps, 400);
   EXPECT_TRUE(fs::exists(copy / "summary.json"));
@@ -469,7 +474,7 @@ TEST_F(FinishedStateRun, CheckpointOlderThanATrainerSettingResumes) {
 // The same for an agent setting: the checkpoint's settings are resolved as the run's are.
 TEST_F(FinishedStateRun, CheckpointOlderThanAnAgentSettingResumes) {
   const fs::path copy = unfinished_copy("older_binary_agent");
-  written_before_setting(copy, "channels_last = ");
+  ASSERT_NO_FATAL_FAILURE(written_before_setting(copy, "channels_last = "));
   ASSERT_EQ(slurp(copy / "checkpoint" / "config.toml").find("channels_last"), std::string::npos);
   const TrainingSummary summary = resume_run(prepare_run(Config::load_file(copy / "config.toml")), copy);
   EXPECT_EQ(summary.env_steps, 400);
@@ -479,12 +484,8 @@ TEST_F(FinishedStateRun, CheckpointOlderThanAnAgentSettingResumes) {
 // A checkpoint whose settings this build cannot resolve is refused, naming the checkpoint's file.
 TEST_F(FinishedStateRun, CheckpointWhoseSettingsDoNotResolveIsRefused) {
   const fs::path copy = unfinished_copy("unresolvable");
-  const fs::path saved_config = copy / "checkpoint" / "config.toml";
-  std::string text = slurp(saved_config);
-  const auto at = text.find("\nhidden_dim = ");
-  ASSERT_NE(at, std::string::npos) << text;
-  text.insert(at + 1, "no_such_setting = 1\n");
-  std::ofstream(saved_config) << text;
+  ASSERT_NO_FATAL_FAILURE(replace_first(copy / "checkpoint" / "config.toml", "\nhidden_dim = ",
+                                        "\nno_such_setting = 1\nhidden_dim = "));
   relist_checkpoint_file(copy, "config.toml");
   expect_refused_in_process(copy, "agent.no_such_setting");
 }
@@ -492,12 +493,8 @@ TEST_F(FinishedStateRun, CheckpointWhoseSettingsDoNotResolveIsRefused) {
 // Such a run is still refused when a setting its checkpoint does name differs.
 TEST_F(FinishedStateRun, CheckpointOlderThanATrainerSettingIsRefusedWhenAnotherSettingDiffers) {
   const fs::path copy = unfinished_copy("older_binary_edited");
-  written_before_setting(copy, "checkpoint_every_s = ");
-  std::string text = slurp(copy / "config.toml");
-  const auto seed_at = text.find("seed = 2");
-  ASSERT_NE(seed_at, std::string::npos) << text;
-  text.replace(seed_at, 8, "seed = 3");
-  std::ofstream(copy / "config.toml") << text;
+  ASSERT_NO_FATAL_FAILURE(written_before_setting(copy, "checkpoint_every_s = "));
+  ASSERT_NO_FATAL_FAILURE(replace_first(copy / "config.toml", "seed = 2", "seed = 3"));
   expect_refused_in_process(copy, "run.seed");
 }
 
