@@ -84,18 +84,27 @@ void run_sweep_command(const SweepArgs& args) {
   // Threads per run: --threads, else the preset's run.threads, else the cores split between the
   // runs that run side by side (a Slurm task: 1, unless asked).
   const int split = args.slurm ? 1 : std::max(1, available_cores() / args.jobs);
-  for (PresetRun& run : runs) {
-    if (args.threads > 0) run.config.set_int("run.threads", args.threads);
-    else if (!run.config.contains("run.threads")) run.config.set_int("run.threads", split);
-  }
+  const auto set_threads = [&](std::vector<PresetRun>& some) {
+    for (PresetRun& run : some) {
+      if (args.threads > 0) run.config.set_int("run.threads", args.threads);
+      else if (!run.config.contains("run.threads")) run.config.set_int("run.threads", split);
+    }
+  };
+  set_threads(runs);
   const CostTable costs = load_cost_table(args.costs.empty() ? default_cost_table_path() : std::filesystem::path(args.costs));
   const std::vector<PlannedRun> planned = plan_runs(runs, &costs);
   const std::filesystem::path program = current_program();
   std::vector<SweepRun> sweep = plan_sweep(planned, args.out, program);
   const std::string this_machine = describe_machine();
   // A Slurm job runs on other machines: its --time stays the table's (a bound, slurm_script.h).
-  const CostCalibration calibration =
-      args.slurm ? CostCalibration{} : calibrate_costs(sweep, this_machine, costs.threads);
+  // The ratio is measured on every run of the preset finished under --out, not only on those
+  // --only selects, so a sweep of a new task or seed starts from what its siblings took here.
+  CostCalibration calibration;
+  if (!args.slurm) {
+    std::vector<PresetRun> every_run = preset.runs;
+    set_threads(every_run);
+    calibration = calibrate_costs(plan_sweep(plan_runs(every_run, &costs), args.out, program), this_machine, costs.threads);
+  }
   apply_calibration(sweep, calibration);
 
   int finished = 0, running = 0;

@@ -59,14 +59,14 @@ int apply_calibration(std::vector<SweepRun>& sweep, const CostCalibration& calib
 
 std::string calibration_text(const CostCalibration& calibration) {
   if (calibration.runs == 0) {
-    return "the cost table's estimates: no run of this sweep has finished on this machine yet";
+    return "the cost table's estimates: no run of this preset in the output folder has finished on this machine yet";
   }
   std::vector<std::string> parts;
   for (const auto& [obs, ratio] : calibration.by_obs) {
     parts.push_back(fmt::format("{} x {:.2f} over {} run{}", obs, ratio.ratio(), ratio.runs, ratio.runs == 1 ? "" : "s"));
   }
-  return fmt::format("the cost table's estimates scaled by the wall time of this sweep's runs finished on this "
-                     "machine ({}; by method where one has finished)",
+  return fmt::format("the cost table's estimates scaled by the wall time of this preset's runs in the output "
+                     "folder that finished on this machine ({}; by method where one has finished)",
                      fmt::join(parts, ", "));
 }
 

@@ -1,10 +1,10 @@
 #pragma once
-// A sweep's estimates scaled to the machine it runs on, by the runs of the same sweep that
-// finished there.
+// A sweep's estimates scaled to the machine it runs on, by the runs of the same preset that
+// finished there in the same output folder (all of them, whatever --only selects).
 //
 // The cost table (cost_model.h) is measured on one machine; on another its estimates are off by
 // 2-3x (docs/benchmarks.md, "A slower machine"). A finished run's summary.json records its wall
-// time, threads and machine, so the sweep's own finished runs measure the table's error where the
+// time, threads and machine, so the preset's finished runs measure the table's error where the
 // sweep runs:
 //   ratio = sum(wall_s x threads) / sum(estimated_s x table threads)
 // over the finished runs whose machine equals this one, and every run still to go gets

@@ -100,7 +100,7 @@ TEST(SweepCommand, EstimatesAreScaledByTheRunsThatFinishedOnThisMachine) {
   const std::string sweep = "sweep --preset pixels-cartpole-b32 --only seed=1,2 --only method=sac --dry-run --out " + dir.string();
   const auto table_only = run_skipframe(sweep);
   ASSERT_EQ(table_only.exit_status, 0) << table_only.err;
-  EXPECT_NE(table_only.out.find("no run of this sweep has finished on this machine yet"), std::string::npos)
+  EXPECT_NE(table_only.out.find("no run of this preset in the output folder has finished on this machine yet"), std::string::npos)
       << table_only.out;
   // Seed 1 finished elsewhere: it says nothing about this machine.
   const fs::path seed1 = dir / "cartpole-swingup__sac__s1";
@@ -109,7 +109,7 @@ TEST(SweepCommand, EstimatesAreScaledByTheRunsThatFinishedOnThisMachine) {
       << R"({"env_steps": 100000, "wall_s": 36000, "threads": 1, "machine": "some other machine"})";
   const auto elsewhere = run_skipframe(sweep);
   ASSERT_EQ(elsewhere.exit_status, 0) << elsewhere.err;
-  EXPECT_NE(elsewhere.out.find("no run of this sweep has finished on this machine yet"), std::string::npos)
+  EXPECT_NE(elsewhere.out.find("no run of this preset in the output folder has finished on this machine yet"), std::string::npos)
       << elsewhere.out;
   EXPECT_NE(elsewhere.out.find("(skipped; it took 10.0 h of wall time at 1 thread(s) on some other machine)"),
             std::string::npos)
@@ -127,6 +127,13 @@ TEST(SweepCommand, EstimatesAreScaledByTheRunsThatFinishedOnThisMachine) {
   const auto seed2 = calibrated.out.find("cartpole-swingup__sac__s2  new");
   ASSERT_NE(seed2, std::string::npos) << calibrated.out;
   EXPECT_EQ(calibrated.out.find("est. 10.0 h", seed2), calibrated.out.find('\n', seed2) - 11) << calibrated.out;
+  // A sweep that selects seed 2 alone is scaled by seed 1 all the same: it is a run of the preset
+  // in the same folder.
+  const auto seed2_alone =
+      run_skipframe("sweep --preset pixels-cartpole-b32 --only seed=2 --only method=sac --dry-run --out " + dir.string());
+  ASSERT_EQ(seed2_alone.exit_status, 0) << seed2_alone.err;
+  EXPECT_NEAR(estimated_cpu_hours(seed2_alone.out), 10.0, 0.051) << seed2_alone.out;
+  EXPECT_NE(seed2_alone.out.find("over 1 run"), std::string::npos) << seed2_alone.out;
 }
 
 TEST(SweepCommand, DryRunListsRunsAndCommandsAndWritesNothing) {

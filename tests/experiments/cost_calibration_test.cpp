@@ -107,7 +107,7 @@ TEST(CostCalibration, WithoutARunFinishedHereNothingIsScaled) {
   const CostCalibration calibration = calibrate_costs(sweep.runs, kHere, 1);
   EXPECT_EQ(apply_calibration(sweep.runs, calibration), 0);
   EXPECT_DOUBLE_EQ(sweep.runs[1].cost_to_go.total_s(), 1000.0);
-  EXPECT_NE(calibration_text(calibration).find("no run of this sweep has finished on this machine"), std::string::npos);
+  EXPECT_NE(calibration_text(calibration).find("no run of this preset in the output folder has finished on this machine"), std::string::npos);
 }
 
 }  // namespace
