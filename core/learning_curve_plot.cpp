@@ -249,7 +249,9 @@ void plot_learning_curves(const std::vector<CurveGroup>& runs, const std::vector
   const int entry_width = static_cast<int>(longest) * 8 + 80;  // text at ~8 px a character plus the sample line
   const int per_row = std::max(1, std::min(static_cast<int>(legend_labels.size()), (width - 60) / entry_width));
   const int legend_rows = (static_cast<int>(legend_labels.size()) + per_row - 1) / per_row;
-  const int legend_height = 22 * legend_rows + 34;
+  // The note on the bands gets a line of its own under the key: beside it, a full key row ran into it.
+  const int note_height = 16;
+  const int legend_height = 22 * legend_rows + 34 + note_height;
   const int title_height = options.title.empty() ? 0 : 40;
   const int height = title_height + rows * options.panel_height + legend_height;
 
@@ -316,15 +318,17 @@ void plot_learning_curves(const std::vector<CurveGroup>& runs, const std::vector
 
   // ---- the shared legend: a plot with key entries only, under the panels ----
   script += "\n# ---- legend ----\n";
-  script += fmt::format("set origin 0,0\nset size 1,{}\n", legend_fraction);
+  const double note_fraction = static_cast<double>(note_height) / height;
+  script += fmt::format("set origin 0,{}\nset size 1,{}\n", note_fraction, legend_fraction - note_fraction);
   script += "unset title\nunset xlabel\nunset ylabel\nunset border\nunset tics\nunset grid\n";
   script += "set lmargin 0\nset rmargin 0\nset tmargin 0\nset bmargin 0\nset offsets 0, 0, 0, 0\n";
   script += "unset logscale y\nset xrange [0:1]\nset yrange [0:1]\n";
   script += fmt::format("set key horizontal center center reverse Left maxcols {} samplen 3.5 spacing 1.3 width 1 font 'DejaVu Sans,11'\n",
                         per_row);
-  script += fmt::format("set label 2 {} at screen 0.99, screen 0.02 right font 'DejaVu Sans,9' tc rgb '#666666'\n",
+  script += fmt::format("set label 2 {} at screen 0.99, screen {} right font 'DejaVu Sans,9' tc rgb '#666666'\n",
                         quoted(std::string("shaded: ±1 std over seeds") +
-                               (legend_references.empty() ? "" : "; dashed: published curves")));
+                               (legend_references.empty() ? "" : "; dashed: published curves")),
+                        0.5 * note_fraction);
   // keyentry alone trips a gnuplot 5.4 assertion; a constant outside the y range gives it an axis and draws nothing.
   std::vector<std::string> entries = {"-1 with lines lc rgb '#ffffff' notitle"};
   for (std::size_t i = 0; i < legend_labels.size(); ++i) {
