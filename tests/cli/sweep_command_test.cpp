@@ -134,6 +134,14 @@ TEST(SweepCommand, EstimatesAreScaledByTheRunsThatFinishedOnThisMachine) {
   ASSERT_EQ(seed2_alone.exit_status, 0) << seed2_alone.err;
   EXPECT_NEAR(estimated_cpu_hours(seed2_alone.out), 10.0, 0.051) << seed2_alone.out;
   EXPECT_NE(seed2_alone.out.find("over 1 run"), std::string::npos) << seed2_alone.out;
+  // Without --only the whole preset is the selection, and it is scaled the same way.
+  const auto whole_preset = run_skipframe("sweep --preset pixels-cartpole-b32 --dry-run --out " + dir.string());
+  ASSERT_EQ(whole_preset.exit_status, 0) << whole_preset.err;
+  EXPECT_NE(whole_preset.out.find("over 1 run"), std::string::npos) << whole_preset.out;
+  const auto seed2_in_whole = whole_preset.out.find("cartpole-swingup__sac__s2  new");
+  ASSERT_NE(seed2_in_whole, std::string::npos) << whole_preset.out;
+  EXPECT_EQ(whole_preset.out.find("est. 10.0 h", seed2_in_whole), whole_preset.out.find('\n', seed2_in_whole) - 11)
+      << whole_preset.out;
 }
 
 TEST(SweepCommand, DryRunListsRunsAndCommandsAndWritesNothing) {
