@@ -99,14 +99,15 @@ void run_sweep_command(const SweepArgs& args) {
   // A Slurm job runs on other machines: its --time stays the table's (a bound, slurm_script.h).
   // The ratio is measured on every run of the preset finished under --out, not only on those
   // --only selects, so a sweep of a new task or seed starts from what its siblings took here.
-  // Without --only the selection is the whole preset, already planned.
   CostCalibration calibration;
-  if (!args.slurm && runs.size() == preset.runs.size()) {
-    calibration = calibrate_costs(sweep, this_machine, costs.threads);
-  } else if (!args.slurm) {
-    std::vector<PresetRun> every_run = preset.runs;
-    set_threads(every_run);
-    calibration = calibrate_costs(plan_sweep(plan_runs(every_run, &costs), args.out, program), this_machine, costs.threads);
+  if (!args.slurm) {
+    if (runs.size() == preset.runs.size()) {
+      calibration = calibrate_costs(sweep, this_machine, costs.threads);  // no --only: the whole preset, already planned
+    } else {
+      std::vector<PresetRun> every_run = preset.runs;
+      set_threads(every_run);
+      calibration = calibrate_costs(plan_sweep(plan_runs(every_run, &costs), args.out, program), this_machine, costs.threads);
+    }
   }
   apply_calibration(sweep, calibration);
 
