@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include "core/png_image.h"
 #include "tests/cli/program_runner.h"
@@ -139,6 +141,31 @@ TEST(PlotCommand, KeepScriptLeavesAScriptThatGnuplotRedraws) {
   int width = 0, height = 0;
   read_png(dir + "/c.png", &width, &height);
   EXPECT_EQ(width, 460);  // one task, one panel
+}
+
+TEST(PlotCommand, BandsWiderThanTheMeanStopAtZeroAndKeepTheirTop) {
+  // Near-zero returns whose spread exceeds their mean (hopper-hop at 100k env steps): 0, 0 and 0.3.
+  const fs::path dir = testing::fresh_temp_dir("plot_band_floor");
+  for (std::int64_t seed = 1; seed <= 3; ++seed) {
+    write_fake_run(dir / "sweep" / ("hop_" + std::to_string(seed)),
+                   make_run("hopper-hop", "sac", seed, {{0, 0}, {100000, seed == 3 ? 0.3 : 0.0}}));
+  }
+  const auto result = run_skipframe("plot " + (dir / "sweep").string() + " --out " + (dir / "h.png").string() + " --keep-script");
+  ASSERT_EQ(result.exit_status, 0) << result.err;
+  std::ifstream data(dir / "h.data" / "series_01.dat");
+  ASSERT_TRUE(data.good());
+  std::string line;
+  std::getline(data, line);  // the header
+  double step = 0, mean = 0, low = 0, high = 0;
+  int seeds = 0;
+  std::vector<double> lows, highs;
+  while (data >> step >> mean >> low >> high >> seeds) {
+    lows.push_back(low);
+    highs.push_back(high);
+  }
+  ASSERT_EQ(lows.size(), 2u);
+  EXPECT_EQ(lows[1], 0.0);  // 0.1 - 0.141 would lie below the axis
+  EXPECT_NEAR(highs[1], 0.1 + 0.1414, 1e-3);  // the top is mean + std, untouched
 }
 
 TEST(ResultsCommands, BadInputExitsWithStatusTwoAndOneLineNamingIt) {
