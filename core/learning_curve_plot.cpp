@@ -107,10 +107,12 @@ std::string series_data(const CurveGroup& group, std::int64_t x_max, bool log_y,
   const std::vector<CurveStatistic> curve = mean_curve(group, x_max);
   for (const CurveStatistic& point : curve) {
     const SeedStatistic& s = point.statistic;
-    // On a log axis a band reaching 0 or below would vanish: it stops at a tenth of the mean. On the
-    // linear axis, which starts at 0, it stops at 0: gnuplot leaves a point whose low edge lies below
-    // the axis out of the autoscale, top edge included, and would cut the band off at the means.
-    const double low = log_y ? std::max(s.mean - s.std, 0.1 * s.mean) : std::max(s.mean - s.std, 0.0);
+    // The band's low edge stops at a floor. On a log axis a band reaching 0 or below would vanish: the
+    // floor is a tenth of the mean. The linear axis starts at 0, and gnuplot leaves a point whose low
+    // edge lies below it out of the autoscale, top edge included, which would cut the band off at the
+    // means: the floor is 0.
+    const double band_floor = log_y ? 0.1 * s.mean : 0.0;
+    const double low = std::max(s.mean - s.std, band_floor);
     text += fmt::format("{} {} {} {} {}\n", static_cast<double>(point.env_step) / 1000.0, s.mean, low,
                         s.mean + s.std, s.count);
   }
