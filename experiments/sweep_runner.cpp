@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "core/stop_signals.h"
+#include "core/trainer/checkpoint.h"
 #include "core/stopwatch.h"
 
 namespace skipframe {
@@ -55,6 +56,16 @@ fs::path log_file_for(const SweepRun& run, RunState state) {
   clear_for_fresh_start(run);
   fs::create_directories(run.fresh_log.parent_path());
   return run.fresh_log;
+}
+
+// How a run starts, as its line in the sweep's output says: an interrupted run that stopped before
+// its first checkpoint is trained again from scratch (`train --resume` says so in the run's log).
+std::string start_text(const fs::path& run_dir, RunState state) {
+  if (state != RunState::Interrupted) return "from the start";
+  if (!has_checkpoint(run_dir)) return "again from scratch: no checkpoint yet";
+  const std::int64_t env_step = checkpoint_env_step(run_dir);
+  return env_step > 0 ? fmt::format("resumes from its checkpoint at env step {}", env_step)
+                      : "resumes from its checkpoint";
 }
 
 pid_t start_child(const std::vector<std::string>& command, const fs::path& log) {
@@ -179,8 +190,7 @@ SweepOutcome run_sweep(const std::vector<SweepRun>& runs, int jobs, double grace
       }
       // Said when it starts, not only when it ends: a run can take hours, and a sweep's output is
       // often a file (nohup, a batch job) that would otherwise stay empty until then.
-      fmt::print("started {} ({}, {} thread(s)); log {}\n", run.plan.run.name,
-                 state == RunState::Interrupted ? "resumes from its checkpoint" : "from the start",
+      fmt::print("started {} ({}, {} thread(s)); log {}\n", run.plan.run.name, start_text(run.dir, state),
                  state == RunState::New ? run.plan.prepared.settings.threads
                                         : recorded_run_threads(run.dir, run.plan.prepared.settings.threads),
                  log.string());

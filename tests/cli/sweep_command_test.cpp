@@ -249,6 +249,23 @@ TEST(SweepCommand, AFailingRunDoesNotStopTheOthersAndFailsTheSweep) {
   EXPECT_TRUE(fs::exists(dir / "cartpole-swingup__sac__states__s1" / "summary.json"));
   EXPECT_NE(slurp(dir / "cartpole-swingup__sac__pixels__s1" / "log.txt").find("train --resume"), std::string::npos);
   EXPECT_NE(result.err.find("1 run(s) failed"), std::string::npos) << result.err;
+  // Stopped before its first checkpoint: the sweep's line says that it starts again, not that it resumes.
+  EXPECT_NE(result.out.find("started cartpole-swingup__sac__pixels__s1 (again from scratch: no checkpoint yet, "),
+            std::string::npos)
+      << result.out;
+}
+
+TEST(SweepCommand, AResumedRunIsSaidToResumeFromItsCheckpointsEnvStep) {
+  const fs::path dir = fs::path(fresh_temp_dir("sweep_resumes")) / "out";
+  const fs::path run = dir / "cartpole-swingup__sac__pixels__s1";
+  fs::create_directories(run / "checkpoint");
+  std::ofstream(run / "config.toml") << "this is [not toml\n";  // the resume then fails at once
+  std::ofstream(run / "checkpoint" / "MANIFEST.json") << R"({"format": 1, "env_step": 4000, "files": []})";
+  const auto result = run_skipframe("sweep " + kTwoSmokeRuns + " --only variant=pixels --jobs 1 --out " + dir.string());
+  EXPECT_EQ(result.exit_status, 1) << result.out << result.err;
+  EXPECT_NE(result.out.find("started cartpole-swingup__sac__pixels__s1 (resumes from its checkpoint at env step 4000, "),
+            std::string::npos)
+      << result.out;
 }
 
 TEST(SweepCommand, ARunAnotherProcessTrainsIsLeftToIt) {
