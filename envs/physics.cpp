@@ -55,7 +55,13 @@ void Physics::step(int n_sub_steps) {
   } else {
     for (int i = 0; i < n_sub_steps; ++i) mj_step(model_, data_);
   }
+  recompute_position_and_velocity();
+}
+
+void Physics::recompute_position_and_velocity() {
+  qpos_before_step1_.assign(data_->qpos, data_->qpos + model_->nq);
   mj_step1(model_, data_);
+  qpos_after_step1_.assign(data_->qpos, data_->qpos + model_->nq);
 }
 
 void Physics::set_control(const double* action) {
@@ -93,7 +99,11 @@ void Physics::flat_state(std::vector<double>& out) const {
   out.resize(static_cast<std::size_t>(flat_state_size()));
   double* write = out.data();
   *write++ = data_->time;
-  write = std::copy(data_->qpos, data_->qpos + model_->nq, write);
+  const bool unchanged_since_step1 =
+      static_cast<int>(qpos_after_step1_.size()) == model_->nq &&
+      std::equal(qpos_after_step1_.begin(), qpos_after_step1_.end(), data_->qpos);
+  write = unchanged_since_step1 ? std::copy(qpos_before_step1_.begin(), qpos_before_step1_.end(), write)
+                                : std::copy(data_->qpos, data_->qpos + model_->nq, write);
   write = std::copy(data_->qvel, data_->qvel + model_->nv, write);
   write = std::copy(data_->act, data_->act + model_->na, write);
   std::copy(data_->qacc_warmstart, data_->qacc_warmstart + model_->nv, write);
@@ -110,7 +120,7 @@ void Physics::set_flat_state(const double* flat) {
   std::copy(flat, flat + model_->nv, data_->qacc_warmstart);
   // Exactly what the previous step's closing mj_step1 computed, so that the next step() starts as
   // it did: mj_forward would also run the constraint solver, whose leftovers a later solve reuses.
-  mj_step1(model_, data_);
+  recompute_position_and_velocity();
 }
 
 int Physics::id(mjtObj type, const std::string& name) const {

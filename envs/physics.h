@@ -43,7 +43,12 @@ class Physics {
 
   // The same state as one flat vector, as stored with every env step (TimeStep::physics):
   // [time, qpos (nq), qvel (nv), act (na), qacc_warmstart (nv)]. With the warm start included,
-  // restoring it and stepping gives bit for bit the steps that followed the saved one.
+  // restoring it and stepping gives bit for bit the steps that followed the saved one. Its qpos
+  // is the one the last step() or set_flat_state() had before its closing mj_step1: that stage
+  // normalises free and ball joint quaternions in qpos in place, and normalising a quaternion
+  // that is already normalised can change its last bits, which contacts then grow (reach-duplo's
+  // brick). Restored, such a qpos is normalised once, to the same bits as in the original step.
+  // Once anything else has changed qpos (a task's reset, set_state), it is qpos as it stands.
   int flat_state_size() const { return 1 + model_->nq + 2 * model_->nv + model_->na; }
   void flat_state(std::vector<double>& out) const;
   // Restores a flat state (flat_state_size() values) and recomputes the position and velocity
@@ -69,8 +74,12 @@ class Physics {
   static std::string model_path(const std::string& model_file);
 
  private:
+  // mj_step1, keeping qpos as it was before and after it (see flat_state).
+  void recompute_position_and_velocity();
+
   mjModel* model_ = nullptr;
   mjData* data_ = nullptr;
+  std::vector<double> qpos_before_step1_, qpos_after_step1_;
 };
 
 }  // namespace skipframe

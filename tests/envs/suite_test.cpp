@@ -129,6 +129,31 @@ TEST_P(EveryTask, SkippedRenderLeavesPixelsEmpty) {
   EXPECT_EQ(step.state.size(), static_cast<std::size_t>(env->spec().state_dim));
 }
 
+// The pseudo-action probe restores stored states and replays actions on them: a stored state and
+// its step's action must give that step's next stored state bit for bit, at every step of an
+// episode (reach-duplo's free brick included, whose quaternion MuJoCo normalises in place).
+TEST_P(EveryTask, EveryStoredStateReplaysItsStepBitForBit) {
+  const auto env = make_env(GetParam(), EnvOptions{});
+  const auto replay = make_env(GetParam(), EnvOptions{});
+  RandomState actions(8);
+  TimeStep step = env->reset(6);
+  replay->reset(6);
+  int replayed = 0, different = 0;
+  for (int i = 0; i < 300 && !step.last(); ++i) {
+    const std::vector<double> start = step.physics;
+    const std::vector<double> action = uniform_random_action(env->spec(), actions);
+    step = env->step(action);
+    replay->restore_physics(start);
+    replay->step_physics(action);
+    std::vector<double> reached;
+    replay->physics().flat_state(reached);
+    ++replayed;
+    if (reached != step.physics) ++different;
+  }
+  EXPECT_GE(replayed, 100);
+  EXPECT_EQ(different, 0) << "of " << replayed << " steps";
+}
+
 INSTANTIATE_TEST_SUITE_P(Suite, EveryTask, ::testing::ValuesIn(task_names()),
                          [](const ::testing::TestParamInfo<std::string>& info) {
                            std::string name = info.param;
