@@ -261,6 +261,10 @@ void OffPolicyTrainer::agent_step() {
     const ScopedPhaseTime time(phase_times_, TrainPhase::Act);
     action = agent_.act(stacker_->observation(), ActMode::Sample);
   }
+  // The store keeps actions as float32. Applying exactly the stored value makes every stored
+  // transition replayable bit for bit (the probe's recorded sequence): the seed phase's uniform
+  // draws are float64, SAC's actions are float32 already.
+  for (double& value : action) value = static_cast<double>(static_cast<float>(value));
   // Methods that never read D2 render only the decision frames: plain SAC does not pay K renders.
   const Stopwatch env_watch;
   const AgentStep step =

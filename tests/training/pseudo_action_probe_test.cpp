@@ -205,7 +205,8 @@ TEST(PseudoActionProbe, TrainerLogsTheProbeAtEachEvaluation) {
     if (!eval_row) continue;
     ++probed_rows;
     EXPECT_EQ(train[row][column("probe_env_step")], step);
-    EXPECT_LT(std::stod(train[row][column("probe_recorded_state_error")]), 1e-5);
+    // The trainer applies the float32 action the store keeps: the recorded sequence is exact.
+    EXPECT_EQ(std::stod(train[row][column("probe_recorded_state_error")]), 0.0);
     EXPECT_GT(std::stod(train[row][column("probe_idm_state_error")]), 0.0);
     EXPECT_GT(std::stod(train[row][column("probe_random_state_error")]), 0.0);
     EXPECT_LE(std::stod(train[row][column("probe_best_state_error")]),
@@ -213,6 +214,31 @@ TEST(PseudoActionProbe, TrainerLogsTheProbeAtEachEvaluation) {
     EXPECT_EQ(train[row][column("probe_random_pixel_error")], "nan");  // states: nothing rendered
   }
   EXPECT_EQ(probed_rows, 2);
+}
+
+// reach-duplo's free brick (a quaternion MuJoCo normalises in place) on contact-rich steps, and
+// the seed phase's random actions: the stored transitions still replay exactly.
+TEST(PseudoActionProbe, RecordedSequenceIsExactOnReachDuplo) {
+  Config config = testing::state_cartpole_run("sac_avg", 1, 1000, 1000);
+  config.set_string("run.task", "reach-duplo");
+  config.set_int("run.probe_samples", 48);
+  config.set_int("train.seed_agent_steps", 250);
+  config.set_int("train.batch_size", 8);
+  config.set_int("agent.hidden_dim", 32);
+  const auto dir = fresh_run_dir("probe_reach_duplo");
+  execute_run(prepare_run(config), dir);
+  const auto train = read_csv(dir / "train.csv");
+  const std::size_t recorded = testing::column_index(train[0], "probe_recorded_state_error");
+  const std::size_t average = testing::column_index(train[0], "probe_average_state_error");
+  ASSERT_LT(recorded, train[0].size());
+  int probed_rows = 0;
+  for (std::size_t row = 1; row < train.size(); ++row) {
+    if (train[row][recorded] == "nan") continue;
+    ++probed_rows;
+    EXPECT_EQ(std::stod(train[row][recorded]), 0.0);
+    EXPECT_GT(std::stod(train[row][average]), 0.0);  // the probe did replay something else
+  }
+  EXPECT_EQ(probed_rows, 1);
 }
 
 }  // namespace
