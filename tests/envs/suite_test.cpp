@@ -130,8 +130,9 @@ TEST_P(EveryTask, SkippedRenderLeavesPixelsEmpty) {
 }
 
 // The pseudo-action probe restores stored states and replays actions on them: a stored state and
-// its step's action must give that step's next stored state bit for bit, at every step of an
-// episode (reach-duplo's free brick included, whose quaternion MuJoCo normalises in place).
+// its step's action must give that step's next stored state bit for bit, at each of an episode's
+// first 300 steps (all of reach-duplo's 250, its free brick included, whose quaternion MuJoCo
+// normalises in place).
 TEST_P(EveryTask, EveryStoredStateReplaysItsStepBitForBit) {
   const auto env = make_env(GetParam(), EnvOptions{});
   const auto replay = make_env(GetParam(), EnvOptions{});
