@@ -1,14 +1,20 @@
-// `skipframe probe --run DIR [--samples N] [--pixel-samples P] [--seed S] [--json]`: the
-// pseudo-action probe (core/trainer/pseudo_action_probe.h) on a run's newest checkpoint: its
-// agent's IDM, the window average, the held action and a random one, each replayed on the
-// simulator against the recorded skipped-frame transitions. Reads the run; writes nothing there.
+// `skipframe probe --run DIR [--samples N] [--pixel-samples P] [--seed S | --as-of-env-step E]
+// [--json]`: the pseudo-action probe (core/trainer/pseudo_action_probe.h) on a run's newest
+// checkpoint: its agent's IDM, the window average, the best constant, the held action and a random
+// one, each replayed on the simulator against the recorded skipped-frame transitions, with each
+// candidate's mean, median and worst sample. --as-of-env-step probes again what the trainer probed
+// at an earlier evaluation (the D2 transitions held then, the same draws), from the checkpoint's
+// store, to dissect a number in train.csv. Reads the run; writes nothing there.
 #include <fmt/format.h>
 
 #include <cmath>
 #include <filesystem>
+#include <map>
+#include <optional>
 
 #include "agents/relabeler_registry.h"
 #include "buffers/replay_store.h"
+#include "core/csv_table.h"
 #include "core/errors.h"
 #include "core/text_table.h"
 #include "core/trainer/pseudo_action_probe.h"
@@ -23,11 +29,47 @@ struct ProbeArgs {
   int samples = 256;
   int pixel_samples = 32;
   std::uint64_t seed = 1;
+  std::optional<std::int64_t> as_of_env_step;
   bool json = false;
 };
 
 std::string error_text(const std::optional<double>& value) {
   return value ? fmt::format("{:.4g}", *value) : std::string("-");
+}
+
+// The trainer's probe at one env step, as the run's train.csv logged it.
+struct LoggedProbe {
+  std::int64_t d2_size = 0;                   // D2's size when it was taken
+  std::map<std::string, double> state_error;  // per candidate it had
+};
+
+LoggedProbe logged_probe(const std::filesystem::path& run, std::int64_t env_step) {
+  const CsvTable table = CsvTable::read(run / "train.csv");
+  const std::size_t probe_column = table.column("probe_env_step");
+  std::optional<std::size_t> found;
+  std::string probed;
+  for (std::size_t row = 0; row < table.row_count(); ++row) {
+    if (!table.row_has_every_field(row) || table.text(row, probe_column) == "nan") continue;
+    const std::int64_t at = table.integer(row, probe_column);
+    if (at == env_step) found = row;  // the last such row, should a resumed run have logged it twice
+    probed += fmt::format("{}{}", probed.empty() ? "" : ", ", at);
+  }
+  if (!found) {
+    usage_error("--as-of-env-step {}: {} logged no probe at that env step (its probes: {})", env_step,
+                table.source(), probed.empty() ? "none" : probed);
+  }
+  LoggedProbe logged;
+  logged.d2_size = table.integer(*found, table.column("d2_size"));
+  for (const std::string& name : probe_candidate_names()) {
+    const auto column = table.find_column(fmt::format("probe_{}_state_error", name));
+    if (column && table.text(*found, *column) != "nan") logged.state_error[name] = table.number(*found, *column);
+  }
+  return logged;
+}
+
+std::string worst_text(const WorstSample& worst) {
+  return fmt::format("env step {} (l = {}): {} off by {:.3g} (scale {:.3g})", worst.env_step, worst.offset,
+                     worst.coordinate, worst.deviation, worst.scale);
 }
 
 void run_probe_command(const ProbeArgs& args) {
@@ -46,10 +88,40 @@ void run_probe_command(const ProbeArgs& args) {
   options.samples = args.samples;
   options.pixel_samples = args.pixel_samples;
   options.seed = args.seed;
-  const ProbeResult result = probe_pseudo_actions(store, env, *method.agent, options);
+  std::optional<LoggedProbe> logged;
+  if (args.as_of_env_step) {
+    const std::int64_t at = *args.as_of_env_step;
+    const std::int64_t checkpoint_steps = store.env_steps_added();
+    if (at < 0 || at > checkpoint_steps) {
+      usage_error("--as-of-env-step {} is out of range: the checkpoint is at env step {}", at, checkpoint_steps);
+    }
+    logged = logged_probe(args.run, at);
+    // D2 drops its oldest transitions only once full; until then its oldest N are what it held at N.
+    if (at < checkpoint_steps && store.d2_size() >= store.d2_capacity()) {
+      usage_error("--as-of-env-step {}: D2 is full ({} transitions), so some it held at env step {} may have left it "
+                  "by the checkpoint's env step {}",
+                  at, store.d2_size(), at, checkpoint_steps);
+    }
+    if (logged->d2_size > store.d2_size()) {
+      usage_error("--as-of-env-step {}: train.csv says D2 held {} transitions then, the checkpoint holds {}", at,
+                  logged->d2_size, store.d2_size());
+    }
+    options.samples = settings.probe_samples;
+    options.pixel_samples = settings.probe_pixel_samples;
+    options.seed = in_training_probe_seed(settings.seed, at);
+    options.d2_oldest = logged->d2_size;
+    // The IDM is the checkpoint's: the one the trainer asked only when the checkpoint is that step's.
+    options.include_idm = at == checkpoint_steps;
+  }
+  ProbeResult result = probe_pseudo_actions(store, env, *method.agent, options);
+  if (args.as_of_env_step) result.env_steps = *args.as_of_env_step;
 
   if (args.json) {
     nlohmann::json json = probe_json(result);
+    if (logged) {
+      json["as_of_env_step"] = *args.as_of_env_step;
+      json["logged_state_error"] = logged->state_error;
+    }
     json["run"] = args.run;
     json["task"] = settings.task;
     json["method"] = settings.method;
@@ -58,20 +130,38 @@ void run_probe_command(const ProbeArgs& args) {
     fmt::print("{}\n", json.dump(2));
     return;
   }
-  fmt::print("{} {} {} seed {}, checkpoint at env step {}: {} skipped-frame transitions (K = {}), {} rendered\n",
-             settings.task, settings.method, settings.obs, settings.seed, result.env_steps, result.samples,
+  fmt::print("{} {} {} seed {}, {} env step {}: {} skipped-frame transitions (K = {}), {} rendered\n",
+             settings.task, settings.method, settings.obs, settings.seed,
+             logged ? "as the trainer probed it at" : "checkpoint at", result.env_steps, result.samples,
              result.action_repeat, result.pixel_samples);
+  std::vector<std::string> header = {"candidate", "state_error", "median", "pixel_error", "worst", "worst sample"};
+  if (logged) header.insert(header.begin() + 2, "train.csv");
   std::vector<std::vector<std::string>> rows;
   for (const std::string& name : probe_candidate_names()) {
     const auto found = result.candidates.find(name);
+    std::vector<std::string> row;
     if (found == result.candidates.end()) {
-      rows.push_back({name, "(no IDM)", "-"});
-      continue;
+      const bool idm_left_out = name == "idm" && logged && logged->state_error.count("idm") > 0;
+      row = {name, idm_left_out ? "(not this step's IDM)" : "(no IDM)", "-", "-", "-", "-"};
+    } else {
+      const CandidateError& error = found->second;
+      row = {name,
+             fmt::format("{:.4g}", error.state_error),
+             fmt::format("{:.4g}", error.median_state_error),
+             error_text(error.pixel_error),
+             fmt::format("{:.4g}", error.worst.state_error),
+             worst_text(error.worst)};
     }
-    rows.push_back({name, fmt::format("{:.4g}", found->second.state_error), error_text(found->second.pixel_error)});
+    if (logged) {
+      const auto value = logged->state_error.find(name);
+      row.insert(row.begin() + 2, value == logged->state_error.end() ? "-" : fmt::format("{:.4g}", value->second));
+    }
+    rows.push_back(row);
   }
-  fmt::print("{}", format_table({"candidate", "state_error", "pixel_error"}, rows,
-                                {ColumnAlign::Left, ColumnAlign::Right, ColumnAlign::Right}, TableStyle::Plain));
+  std::vector<ColumnAlign> align(header.size(), ColumnAlign::Right);
+  align.front() = ColumnAlign::Left;
+  align.back() = ColumnAlign::Left;
+  fmt::print("{}", format_table(header, rows, align, TableStyle::Plain));
 }
 
 }  // namespace
@@ -84,7 +174,15 @@ void add_probe_command(CLI::App& app) {
   command->add_option("--samples", args->samples, "Skipped-frame transitions to replay")->capture_default_str();
   command->add_option("--pixel-samples", args->pixel_samples, "Of those, how many to render (pixel runs)")
       ->capture_default_str();
-  command->add_option("--seed", args->seed, "Seed of the probe's draws")->capture_default_str();
+  CLI::Option* seed = command->add_option("--seed", args->seed, "Seed of the probe's draws")->capture_default_str();
+  CLI::Option* samples = command->get_option("--samples");
+  CLI::Option* pixel_samples = command->get_option("--pixel-samples");
+  command
+      ->add_option("--as-of-env-step", args->as_of_env_step,
+                   "Probe again what the trainer probed at this evaluation (its samples, draws and D2 of then)")
+      ->excludes(seed)
+      ->excludes(samples)
+      ->excludes(pixel_samples);
   command->add_flag("--json", args->json, "Print one JSON object");
   command->callback([args] { run_probe_command(*args); });
 }

@@ -32,10 +32,10 @@ namespace skipframe {
 namespace {
 
 // Separate, fixed streams per purpose, so that changing one consumer never shifts another (the
-// evaluation env's seed: evaluation_seed, evaluator.h).
+// evaluation env's seed: evaluation_seed, evaluator.h; the probe's: in_training_probe_seed,
+// pseudo_action_probe.h, stream 3).
 constexpr std::uint32_t kSeedActionStream = 1;
 constexpr std::uint64_t kSamplingStream = 2;
-constexpr std::uint64_t kProbeStream = 3;
 
 constexpr char kStateTag[] = "skipframe trainer state";
 constexpr std::uint32_t kStateVersion = 1;
@@ -379,10 +379,8 @@ void OffPolicyTrainer::run_probe() {
   ProbeOptions options;
   options.samples = s.probe_samples;
   options.pixel_samples = s.probe_pixel_samples;
-  // Its own stream, a function of the run's seed and the env step only, so a resumed run probes
-  // exactly what the uninterrupted one did and training never sees the probe's draws.
-  options.seed = (static_cast<std::uint64_t>(s.seed) << 32) ^ (kProbeStream << 56) ^
-                 static_cast<std::uint64_t>(counters_.env_steps);
+  // Its own stream, so training never sees the probe's draws (in_training_probe_seed).
+  options.seed = in_training_probe_seed(s.seed, counters_.env_steps);
   const ProbeResult result = probe_pseudo_actions(*store_, *probe_env_, agent_, options);
   probe_row_ = {static_cast<double>(counters_.env_steps)};
   for (const bool pixel : {false, true}) {

@@ -1,5 +1,8 @@
 #include "core/trainer/pseudo_action_probe.h"
 
+#include <fmt/format.h>
+#include <mujoco/mujoco.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -26,6 +29,36 @@ std::vector<double> row_of(const std::vector<float>& values, int row, int width)
 }
 
 ActionSequence held(const std::vector<double>& action, int k) { return ActionSequence(k, action); }
+
+// Names of the compared coordinates, qpos then qvel: "qpos <joint>", with "[i]" for the i-th of a
+// joint's several coordinates (a free joint's 7 positions and 6 velocities).
+std::vector<std::string> coordinate_names(const mjModel& model) {
+  std::vector<std::string> names;
+  names.reserve(static_cast<std::size_t>(model.nq + model.nv));
+  for (const bool velocity : {false, true}) {
+    const int total = velocity ? model.nv : model.nq;
+    for (int j = 0; j < model.njnt; ++j) {
+      const int begin = velocity ? model.jnt_dofadr[j] : model.jnt_qposadr[j];
+      int end = total;
+      for (int other = 0; other < model.njnt; ++other) {
+        const int address = velocity ? model.jnt_dofadr[other] : model.jnt_qposadr[other];
+        if (address > begin) end = std::min(end, address);
+      }
+      const char* joint = mj_id2name(&model, mjOBJ_JOINT, j);
+      const std::string name = fmt::format("{} {}", velocity ? "qvel" : "qpos", joint ? joint : fmt::format("joint{}", j));
+      for (int i = begin; i < end; ++i) names.push_back(end - begin > 1 ? fmt::format("{}[{}]", name, i - begin) : name);
+    }
+  }
+  return names;
+}
+
+double median_of(std::vector<double> values) {
+  const std::size_t middle = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(middle), values.end());
+  if (values.size() % 2 == 1) return values[middle];
+  const double upper = values[middle];
+  return 0.5 * (upper + *std::max_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(middle)));
+}
 
 // Golden-section steps per coordinate and sweeps over the coordinates: the bracket shrinks to
 // 0.618^20 (1e-4) of the action range per coordinate.
@@ -79,6 +112,11 @@ std::vector<double> best_constant_action(const std::vector<double>& start, const
 
 }  // namespace
 
+std::uint64_t in_training_probe_seed(int run_seed, std::int64_t env_steps) {
+  constexpr std::uint64_t kProbeStream = 3;  // the trainer's streams 1 and 2: off_policy_trainer.cpp
+  return (static_cast<std::uint64_t>(run_seed) << 32) ^ (kProbeStream << 56) ^ static_cast<std::uint64_t>(env_steps);
+}
+
 const std::vector<std::string>& probe_candidate_names() {
   static const std::vector<std::string> names = {"recorded", "idm", "average", "best", "hold", "random"};
   return names;
@@ -103,6 +141,11 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, DmcEnv& env, Agent& agent, 
   if (options.pixel_samples < 0) {
     usage_error("probe pixel samples = {} is out of range: it must be >= 0", options.pixel_samples);
   }
+  if (options.d2_oldest < 0 || options.d2_oldest > store.d2_size()) {
+    usage_error("probe d2_oldest = {} is out of range: D2 holds {} transitions (0 draws from all of them)",
+                options.d2_oldest, store.d2_size());
+  }
+  const std::int64_t population = options.d2_oldest > 0 ? options.d2_oldest : store.d2_size();
   const EnvSpec& spec = env.spec();
   const ReplayOptions& replay = store.options();
   if (spec.physics_state_dim != replay.physics_state_dim || spec.action_dim != replay.action_dim) {
@@ -122,13 +165,14 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, DmcEnv& env, Agent& agent, 
   std::mt19937_64 generator(options.seed);
   std::vector<std::int64_t> positions(n);
   for (std::int64_t& position : positions) {
-    position = static_cast<std::int64_t>(uniform_index(generator, static_cast<std::size_t>(store.d2_size())));
+    position = static_cast<std::int64_t>(uniform_index(generator, static_cast<std::size_t>(population)));
   }
   TransitionBatch batch;
   store.gather(ReplayView::D2, positions, batch);
 
   auto* inverse_dynamics = dynamic_cast<InverseDynamicsAgent*>(&agent);
-  const bool has_idm = inverse_dynamics != nullptr && inverse_dynamics->has_inverse_dynamics();
+  const bool has_idm =
+      options.include_idm && inverse_dynamics != nullptr && inverse_dynamics->has_inverse_dynamics();
   if (has_idm) inverse_dynamics->infer_pseudo_actions(batch);
 
   std::vector<std::string> names;
@@ -139,10 +183,17 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, DmcEnv& env, Agent& agent, 
   // Coordinates compared: qpos and qvel, which follow the time at index 0.
   const int first = 1;
   const int coordinates = spec.physics_qpos_dim + spec.physics_qvel_dim;
+  const std::vector<std::string> coordinate_name = coordinate_names(*env.physics().model());
+  if (static_cast<int>(coordinate_name.size()) != coordinates) {
+    usage_error("cannot probe: the env's model has {} qpos and qvel coordinates, its spec {}", coordinate_name.size(),
+                coordinates);
+  }
   std::vector<std::vector<double>> targets(n);  // recorded end states, [n][coordinates]
   std::vector<std::pair<std::int64_t, std::int64_t>> frames(n);  // frame ids of o_u and o_{u+K}
-  // Per candidate: the sum over samples of the state error, and of the pixel error.
-  std::vector<double> state_totals(names.size(), 0.0), pixel_totals(names.size(), 0.0);
+  // Per candidate: each sample's state error, the worst sample, and the sum of the pixel errors.
+  std::vector<std::vector<double>> state_errors(names.size(), std::vector<double>(n));
+  std::vector<WorstSample> worst(names.size());
+  std::vector<double> pixel_totals(names.size(), 0.0);
 
   const std::size_t frame_bytes = spec.frame_bytes();
   std::vector<std::uint8_t> frame(pixels ? frame_bytes : 0);
@@ -218,7 +269,19 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, DmcEnv& env, Agent& agent, 
         sequence = held(random, k);
       }
       roll_out(sequence);
-      state_totals[c] += std::sqrt(squared_error() / coordinates);
+      const double error = std::sqrt(squared_error() / coordinates);
+      state_errors[c][i] = error;
+      if (i == 0 || error > worst[c].state_error) {
+        int largest = 0;
+        for (int d = 1; d < coordinates; ++d) {
+          if (std::abs(reached[first + d] - targets[i][d]) / scale[d] >
+              std::abs(reached[first + largest] - targets[i][largest]) / scale[largest]) {
+            largest = d;
+          }
+        }
+        worst[c] = {error,  positions[i], batch.env_steps[i], k - first_steps, coordinate_name[largest],
+                    reached[first + largest] - targets[i][largest], scale[largest]};
+      }
 
       if (i < rendered) {
         env.render_into(frame.data());
@@ -240,7 +303,11 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, DmcEnv& env, Agent& agent, 
   result.env_steps = store.env_steps_added();
   for (std::size_t c = 0; c < names.size(); ++c) {
     CandidateError error;
-    error.state_error = state_totals[c] / n;
+    double total = 0.0;
+    for (const double value : state_errors[c]) total += value;
+    error.state_error = total / n;
+    error.median_state_error = median_of(state_errors[c]);
+    error.worst = worst[c];
     if (rendered > 0) error.pixel_error = pixel_totals[c] / rendered;
     result.candidates[names[c]] = error;
   }
@@ -262,6 +329,12 @@ nlohmann::json probe_json(const ProbeResult& result) {
     }
     nlohmann::json entry;
     entry["state_error"] = found->second.state_error;
+    entry["median_state_error"] = found->second.median_state_error;
+    const WorstSample& worst = found->second.worst;
+    entry["worst"] = {{"state_error", worst.state_error}, {"d2_position", worst.d2_position},
+                      {"env_step", worst.env_step},       {"offset", worst.offset},
+                      {"coordinate", worst.coordinate},   {"deviation", worst.deviation},
+                      {"scale", worst.scale}};
     entry["pixel_error"] = found->second.pixel_error ? nlohmann::json(*found->second.pixel_error) : nlohmann::json();
     candidates[name] = entry;
   }

@@ -18,7 +18,8 @@
 // state_error: per sample, the root mean square over the qpos and qvel coordinates of
 // (reached - recorded) / scale, each coordinate's scale being the standard deviation of the
 // recorded end states over the probed samples (so every coordinate counts alike, whatever its
-// units); averaged over samples. pixel_error (pixel runs, the first pixel_samples samples): the
+// units); averaged over samples, with the median and the worst sample beside the mean, which one
+// wild sample can dominate (a contact that goes another way under one candidate). pixel_error (pixel runs, the first pixel_samples samples): the
 // mean absolute difference, in [0, 1], between the rendered reached state and the stored frame
 // o_{u+K}. The probe draws from its own generator: it never changes what training samples.
 #include <cstdint>
@@ -39,10 +40,27 @@ struct ProbeOptions {
   int samples = 256;        // D2 transitions, drawn uniformly with replacement
   int pixel_samples = 32;   // of those (the first ones), how many are rendered for pixel_error
   std::uint64_t seed = 0;   // the probe's own generator
+  // Draw only from the d2_oldest oldest D2 transitions held (0: from all of them). While nothing
+  // has left the D2 ring, that is exactly what D2 held when it had d2_oldest transitions.
+  std::int64_t d2_oldest = 0;
+  bool include_idm = true;  // false: no idm candidate, even when the agent carries an IDM
+};
+
+// The sample with the largest state error of a candidate, and the coordinate that contributed most.
+struct WorstSample {
+  double state_error = 0.0;
+  std::int64_t d2_position = 0;  // 0 = the oldest D2 transition held
+  std::int64_t env_step = 0;     // global env step of its o_u
+  int offset = 0;                // l = u - t, the env steps since the window's decision
+  std::string coordinate;        // "qpos <joint>" or "qvel <joint>", "[i]" for a joint's i-th of several
+  double deviation = 0.0;        // reached - recorded in that coordinate, in its own units
+  double scale = 0.0;            // that coordinate's scale (the recorded end states' spread)
 };
 
 struct CandidateError {
-  double state_error = 0.0;
+  double state_error = 0.0;         // the mean over samples
+  double median_state_error = 0.0;  // the median over samples
+  WorstSample worst;
   std::optional<double> pixel_error;  // absent when nothing was rendered
 };
 
@@ -55,6 +73,11 @@ struct ProbeResult {
   std::map<std::string, CandidateError> candidates;
 };
 
+// The seed of the trainer's probe at `env_steps` of a run seeded `run_seed`: a stream of its own,
+// a function of the two only, so that a resumed run probes what the uninterrupted one did, and a
+// later checkpoint can probe again what the trainer probed (skipframe probe --as-of-env-step).
+std::uint64_t in_training_probe_seed(int run_seed, std::int64_t env_steps);
+
 // The candidate names, in the order tables list them.
 const std::vector<std::string>& probe_candidate_names();
 
@@ -64,11 +87,13 @@ std::string probe_unavailable_reason(const ReplayStore& store);
 // Probes `store` on `env` (an env of the store's task, with the run's render settings: it is
 // stepped and rendered, and needs reset() before it is used as an env again). `agent` supplies the
 // IDM pseudo-actions when it carries an IDM. UsageError when probe_unavailable_reason() is not
-// empty or samples < 1.
+// empty, samples < 1, or d2_oldest is negative or more than D2 holds.
 ProbeResult probe_pseudo_actions(ReplayStore& store, DmcEnv& env, Agent& agent, const ProbeOptions& options);
 
 // {"samples": N, "pixel_samples": P, "action_repeat": K, "env_steps": E, "candidates": {"recorded":
-// {"state_error": x, "pixel_error": y or null}, ..., "idm": {...} or null}}
+// {"state_error": mean, "median_state_error": m, "worst": {"state_error", "d2_position",
+// "env_step", "offset", "coordinate", "deviation", "scale"}, "pixel_error": y or null}, ...,
+// "idm": {...} or null}}
 nlohmann::json probe_json(const ProbeResult& result);
 
 }  // namespace skipframe

@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <sstream>
 
@@ -93,6 +95,62 @@ TEST(ProbeCommand, SacRunNeedsItsSkippedFramesStored) {
   const auto report = nlohmann::json::parse(result.out);
   EXPECT_TRUE(report["candidates"]["idm"].is_null());  // plain SAC carries no IDM
   EXPECT_TRUE(report["candidates"]["average"].is_object());
+}
+
+// --as-of-env-step: the checkpoint's store and the trainer's seed give back train.csv's probe row
+// at an earlier evaluation exactly (cartpole's K = 8, so evaluations at 304 and the final 600; the
+// IDM only at the checkpoint's own step, since it has trained on after 304).
+TEST(ProbeCommand, AsOfEnvStepReproducesTheTrainersProbeRow) {
+  const std::string dir = train_short_run("as_of", "sac_idm", "--set run.eval_every=304 --set run.probe_samples=24");
+  const auto earlier = run_skipframe("probe --run " + dir + " --as-of-env-step 304 --json");
+  ASSERT_EQ(earlier.exit_status, 0) << earlier.err;
+  const auto report = nlohmann::json::parse(earlier.out);
+  EXPECT_EQ(report["as_of_env_step"], 304);
+  EXPECT_EQ(report["env_steps"], 304);
+  EXPECT_EQ(report["samples"], 24);
+  const auto& logged = report["logged_state_error"];
+  for (const char* name : {"recorded", "average", "best", "hold", "random"}) {
+    ASSERT_TRUE(logged.contains(name)) << name << " " << report.dump();
+    // train.csv keeps 10 significant digits.
+    EXPECT_NEAR(report["candidates"][name]["state_error"].get<double>(), logged[name].get<double>(),
+                1e-9 * std::abs(logged[name].get<double>()) + 1e-300)
+        << name;
+    const auto& worst = report["candidates"][name]["worst"];
+    EXPECT_GE(worst["state_error"].get<double>(), report["candidates"][name]["median_state_error"].get<double>());
+    EXPECT_LE(worst["env_step"].get<std::int64_t>(), 300) << name;  // from what D2 held at 300
+  }
+  EXPECT_TRUE(logged.contains("idm"));
+  EXPECT_TRUE(report["candidates"]["idm"].is_null());  // the checkpoint's IDM is the one of step 600
+
+  const auto last = run_skipframe("probe --run " + dir + " --as-of-env-step 600 --json");
+  ASSERT_EQ(last.exit_status, 0) << last.err;
+  const auto final_report = nlohmann::json::parse(last.out);
+  const double idm = final_report["logged_state_error"]["idm"].get<double>();
+  EXPECT_NEAR(final_report["candidates"]["idm"]["state_error"].get<double>(), idm, 1e-9 * idm);
+
+  // The plain table sets the logged value beside the replayed one.
+  const auto table = run_skipframe("probe --run " + dir + " --as-of-env-step 304");
+  ASSERT_EQ(table.exit_status, 0) << table.err;
+  EXPECT_NE(table.out.find("train.csv"), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("not this step's IDM"), std::string::npos) << table.out;
+
+  // A step without a probe names the steps that have one; the option fixes samples and seed.
+  const auto unprobed = run_skipframe("probe --run " + dir + " --as-of-env-step 450");
+  EXPECT_EQ(unprobed.exit_status, 2);
+  EXPECT_NE(unprobed.err.find("304, 600"), std::string::npos) << unprobed.err;
+  const auto past = run_skipframe("probe --run " + dir + " --as-of-env-step 700");
+  EXPECT_EQ(past.exit_status, 2);
+  EXPECT_NE(past.err.find("env step 600"), std::string::npos) << past.err;
+  const auto with_seed = run_skipframe("probe --run " + dir + " --as-of-env-step 304 --seed 4");
+  EXPECT_EQ(with_seed.exit_status, 2);
+  EXPECT_NE(with_seed.err.find("--seed"), std::string::npos) << with_seed.err;
+
+  // Once D2 has been full, what it held earlier may have left it: refused rather than misreported.
+  const std::string small = train_short_run("as_of_full", "sac_avg",
+                                            "--set run.eval_every=304 --set buffer.d2_capacity=64 --set run.probe_samples=8");
+  const auto full = run_skipframe("probe --run " + small + " --as-of-env-step 304");
+  EXPECT_EQ(full.exit_status, 2);
+  EXPECT_NE(full.err.find("D2 is full"), std::string::npos) << full.err;
 }
 
 TEST(ProbeCommand, BadInputIsRefusedNamingIt) {

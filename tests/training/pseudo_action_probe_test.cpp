@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <random>
+#include <set>
+#include <string>
 
 #include "buffers/replay_store.h"
 #include "core/trainer/pseudo_action_probe.h"
@@ -139,6 +141,48 @@ TEST(PseudoActionProbe, RecordedIsZeroAndRandomMissesByMoreThanTheAverage) {
   // The same seed draws the same samples: the probe is a pure function of the store and seed.
   const ProbeResult again = probe_pseudo_actions(store, *env, agent, options);
   EXPECT_EQ(again.candidates.at("random").state_error, random);
+}
+
+TEST(PseudoActionProbe, MedianAndWorstSampleComeFromTheOldestTransitionsAsked) {
+  auto env = make_env("cartpole-swingup", EnvOptions{});
+  const int k = 8;
+  ReplayStore store(probe_store_options(env->spec(), k));
+  std::mt19937_64 generator(3);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  fill(store, *env, k, 2, [&] { return std::vector<double>{uniform(generator)}; });
+  ModelFreeAgent agent;
+  ProbeOptions options;
+  options.samples = 40;
+  options.seed = 9;
+  options.d2_oldest = 100;  // of the 2 x 124 x 7 = 1,736 held
+  ASSERT_GT(store.d2_size(), 1000);
+  const ProbeResult result = probe_pseudo_actions(store, *env, agent, options);
+  for (const char* name : {"average", "best", "hold", "random"}) {
+    const CandidateError& error = result.candidates.at(name);
+    const WorstSample& worst = error.worst;
+    EXPECT_LT(worst.d2_position, 100) << name;
+    EXPECT_GE(worst.state_error, error.state_error) << name;  // the largest sample is no smaller than the mean
+    EXPECT_GE(worst.state_error, error.median_state_error) << name;
+    EXPECT_GT(error.median_state_error, 0.0) << name;
+    EXPECT_GE(worst.offset, 1) << name;
+    EXPECT_LE(worst.offset, k - 1) << name;
+    // The oldest 100 of the first episode's 124 x 7: its first 15 windows, env steps 1 to 121.
+    EXPECT_GE(worst.env_step, 1) << name;
+    EXPECT_LE(worst.env_step, 121) << name;
+    EXPECT_TRUE(worst.coordinate.rfind("qpos ", 0) == 0 || worst.coordinate.rfind("qvel ", 0) == 0)
+        << worst.coordinate;
+    EXPECT_GT(worst.scale, 0.0) << name;
+    EXPECT_NE(worst.deviation, 0.0) << name;
+  }
+  // Cartpole's coordinates are named after its joints: the slider and the hinge.
+  std::set<std::string> named;
+  for (const auto& entry : result.candidates) named.insert(entry.second.worst.coordinate.substr(5));
+  for (const std::string& joint : named) EXPECT_TRUE(joint == "slider" || joint == "hinge_1") << joint;
+
+  options.d2_oldest = store.d2_size() + 1;
+  EXPECT_THROW(probe_pseudo_actions(store, *env, agent, options), UsageError);
+  options.d2_oldest = -1;
+  EXPECT_THROW(probe_pseudo_actions(store, *env, agent, options), UsageError);
 }
 
 TEST(PseudoActionProbe, PixelErrorIsZeroForTheRecordedSequence) {
