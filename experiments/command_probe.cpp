@@ -14,12 +14,12 @@
 
 #include "agents/relabeler_registry.h"
 #include "buffers/replay_store.h"
-#include "core/csv_table.h"
 #include "core/errors.h"
 #include "core/text_table.h"
 #include "core/trainer/pseudo_action_probe.h"
 #include "experiments/checkpoint_agent.h"
 #include "experiments/commands.h"
+#include "experiments/probe_report.h"
 
 namespace skipframe {
 namespace {
@@ -44,25 +44,24 @@ struct LoggedProbe {
 };
 
 LoggedProbe logged_probe(const std::filesystem::path& run, std::int64_t env_step) {
-  const CsvTable table = CsvTable::read(run / "train.csv");
-  const std::size_t probe_column = table.column("probe_env_step");
-  std::optional<std::size_t> found;
-  std::string probed;
-  for (std::size_t row = 0; row < table.row_count(); ++row) {
-    if (!table.row_has_every_field(row) || table.text(row, probe_column) == "nan") continue;
-    const std::int64_t at = table.integer(row, probe_column);
-    if (at == env_step) found = row;  // the last such row, should a resumed run have logged it twice
-    probed += fmt::format("{}{}", probed.empty() ? "" : ", ", at);
-  }
-  if (!found) {
+  const ProbeRows rows = read_probe_rows(run);
+  const auto found = rows.find(env_step);
+  if (found == rows.end()) {
+    std::string probed;
+    for (const auto& row : rows) probed += fmt::format("{}{}", probed.empty() ? "" : ", ", row.first);
     usage_error("--as-of-env-step {}: {} logged no probe at that env step (its probes: {})", env_step,
-                table.source(), probed.empty() ? "none" : probed);
+                (run / "train.csv").string(), probed.empty() ? "none" : probed);
+  }
+  const std::map<std::string, double>& values = found->second;
+  const auto d2_size = values.find("d2_size");
+  if (d2_size == values.end() || std::isnan(d2_size->second)) {
+    usage_error("--as-of-env-step {}: {} has no d2_size at that env step", env_step, (run / "train.csv").string());
   }
   LoggedProbe logged;
-  logged.d2_size = table.integer(*found, table.column("d2_size"));
+  logged.d2_size = static_cast<std::int64_t>(d2_size->second);
   for (const std::string& name : probe_candidate_names()) {
-    const auto column = table.find_column(fmt::format("probe_{}_state_error", name));
-    if (column && table.text(*found, *column) != "nan") logged.state_error[name] = table.number(*found, *column);
+    const auto value = values.find(fmt::format("probe_{}_state_error", name));
+    if (value != values.end() && !std::isnan(value->second)) logged.state_error[name] = value->second;
   }
   return logged;
 }

@@ -13,12 +13,8 @@
 #include "core/trainer/pseudo_action_probe.h"
 
 namespace skipframe {
-namespace {
 
-// One seed's probes: env step -> column -> value (NaN where not measured).
-using ProbeRows = std::map<std::int64_t, std::map<std::string, double>>;
-
-ProbeRows read_probes(const std::filesystem::path& run_directory) {
+ProbeRows read_probe_rows(const std::filesystem::path& run_directory) {
   ProbeRows rows;
   const std::filesystem::path path = run_directory / "train.csv";
   if (!std::filesystem::exists(path)) return rows;
@@ -32,13 +28,15 @@ ProbeRows read_probes(const std::filesystem::path& run_directory) {
     std::map<std::string, double>& values = rows[static_cast<std::int64_t>(table.number(row, *step_column))];
     for (std::size_t column = 0; column < table.header().size(); ++column) {
       const std::string& name = table.header()[column];
-      if (name.rfind("probe_", 0) != 0 || column == *step_column) continue;
+      if ((name.rfind("probe_", 0) != 0 && name != "d2_size") || column == *step_column) continue;
       const std::string& text = table.text(row, column);
       values[name] = text == "nan" ? std::nan("") : table.number(row, column);
     }
   }
   return rows;
 }
+
+namespace {
 
 // "mean ± std (n)", "(n/N)" when only n of the N seeds have reached the step; "-" without values.
 std::string format_cell(const SeedStatistic& statistic) {
@@ -83,7 +81,7 @@ std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::v
   bool any_pixels = false;
   for (std::size_t g = 0; g < runs.size(); ++g) {
     for (const SeedCurve& seed : runs[g].seeds) {
-      probes[g].push_back(read_probes(seed.source));
+      probes[g].push_back(read_probe_rows(seed.source));
       for (const auto& [step, values] : probes[g].back()) {
         for (const auto& [name, value] : values) {
           if (name.find("pixel_error") != std::string::npos && !std::isnan(value)) any_pixels = true;
@@ -132,7 +130,7 @@ std::vector<CurveGroup> probe_curves(const std::vector<CurveGroup>& runs, const 
   for (const CurveGroup& group : runs) {
     if (group.reference) continue;
     std::vector<ProbeRows> seeds;
-    for (const SeedCurve& seed : group.seeds) seeds.push_back(read_probes(seed.source));
+    for (const SeedCurve& seed : group.seeds) seeds.push_back(read_probe_rows(seed.source));
     for (const std::string& candidate : probe_candidate_names()) {
       if (candidate == "recorded") continue;
       CurveGroup curve = candidate_curve(group, seeds, candidate, kind);

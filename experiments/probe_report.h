@@ -3,12 +3,21 @@
 // error, for pixel runs) that the trainer logged at its evaluations (train.csv's probe_* columns),
 // at given env steps, mean ± std over seeds, one row per task, method and step.
 #include <cstdint>
+#include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "core/run_results.h"
 
 namespace skipframe {
+
+// The probes a run's train.csv logged: env step -> column -> value, NaN where not measured. The
+// columns are the probe_* ones and d2_size (D2's size when the probe was taken); a step logged
+// twice (a resumed run) keeps its last row. Empty without train.csv or its probe columns; a last
+// row still being written is left out.
+using ProbeRows = std::map<std::int64_t, std::map<std::string, double>>;
+ProbeRows read_probe_rows(const std::filesystem::path& run_directory);
 
 // Each seed contributes its last probe at or before the step, once it has trained up to the step
 // (the rule of the return tables).
