@@ -1,5 +1,5 @@
 // `skipframe probe --run DIR [--samples N] [--pixel-samples P] [--seed S | --as-of-env-step E]
-// [--json]`: the pseudo-action probe (core/trainer/pseudo_action_probe.h) on a run's newest
+// [--no-best] [--json]`: the pseudo-action probe (core/trainer/pseudo_action_probe.h) on a run's newest
 // checkpoint: its agent's IDM, the window average, the best constant, the held action and a random
 // one, each replayed on the simulator against the recorded skipped-frame transitions, with each
 // candidate's mean, median and worst sample. --as-of-env-step probes again what the trainer probed
@@ -30,6 +30,7 @@ struct ProbeArgs {
   int pixel_samples = 32;
   std::uint64_t seed = 1;
   std::optional<std::int64_t> as_of_env_step;
+  bool no_best = false;
   bool json = false;
 };
 
@@ -87,6 +88,7 @@ void run_probe_command(const ProbeArgs& args) {
   options.samples = args.samples;
   options.pixel_samples = args.pixel_samples;
   options.seed = args.seed;
+  options.include_best = !args.no_best;
   std::optional<LoggedProbe> logged;
   if (args.as_of_env_step) {
     const std::int64_t at = *args.as_of_env_step;
@@ -141,7 +143,8 @@ void run_probe_command(const ProbeArgs& args) {
     std::vector<std::string> row;
     if (found == result.candidates.end()) {
       const bool idm_left_out = name == "idm" && logged && logged->state_error.count("idm") > 0;
-      row = {name, idm_left_out ? "(not this step's IDM)" : "(no IDM)", "-", "-", "-", "-"};
+      const char* why = name == "best" ? "(--no-best)" : idm_left_out ? "(not this step's IDM)" : "(no IDM)";
+      row = {name, why, "-", "-", "-", "-"};
     } else {
       const CandidateError& error = found->second;
       row = {name,
@@ -182,6 +185,8 @@ void add_probe_command(CLI::App& app) {
       ->excludes(seed)
       ->excludes(samples)
       ->excludes(pixel_samples);
+  command->add_flag("--no-best", args->no_best,
+                   "Leave out the best constant's search (most of the probe's time; the others are unchanged)");
   command->add_flag("--json", args->json, "Print one JSON object");
   command->callback([args] { run_probe_command(*args); });
 }

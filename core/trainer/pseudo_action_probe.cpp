@@ -177,7 +177,9 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, DmcEnv& env, Agent& agent, 
 
   std::vector<std::string> names;
   for (const std::string& name : probe_candidate_names()) {
-    if (name != "idm" || has_idm) names.push_back(name);
+    if (name == "idm" && !has_idm) continue;
+    if (name == "best" && !options.include_best) continue;
+    names.push_back(name);
   }
 
   // Coordinates compared: qpos and qvel, which follow the time at index 0.

@@ -44,6 +44,10 @@ struct ProbeOptions {
   // has left the D2 ring, that is exactly what D2 held when it had d2_oldest transitions.
   std::int64_t d2_oldest = 0;
   bool include_idm = true;  // false: no idm candidate, even when the agent carries an IDM
+  // false: no best candidate. Its search replays each sample 44 x (action dims) + 2 times, the
+  // other candidates once each, so it is most of what a probe costs; leaving it out changes no
+  // other candidate's numbers (the samples and the random actions are drawn the same).
+  bool include_best = true;
 };
 
 // The sample with the largest state error of a candidate, and the coordinate that contributed most.
@@ -69,7 +73,8 @@ struct ProbeResult {
   int pixel_samples = 0;
   int action_repeat = 0;
   std::int64_t env_steps = 0;  // env steps the store had taken in when probed
-  // "recorded", "average", "best", "hold", "random", and "idm" when the agent carries an IDM.
+  // "recorded", "average", "hold", "random", "best" unless left out, and "idm" when the agent
+  // carries an IDM.
   std::map<std::string, CandidateError> candidates;
 };
 

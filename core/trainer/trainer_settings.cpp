@@ -59,6 +59,9 @@ SettingsTable<TrainerSettings> build_table() {
             "skipped-frame transitions the pseudo-action probe replays at each evaluation; 0 = no probe");
   table.add("run.probe_pixel_samples", &S::probe_pixel_samples, 0, 100000,
             "of those, how many are also rendered for a pixel error (pixel runs)");
+  table.add("run.probe_best", &S::probe_best,
+            "also search each probed sample's best constant action (44 x action dims + 2 replays a "
+            "sample, the other candidates 1 each); false leaves train.csv's probe_best columns nan");
   table.add("env.action_repeat", &S::action_repeat, 0, 1000, "K; 0 = the task's default");
   table.add("env.render_size", &S::render_size, 8, 1024, "rendered frame height and width");
   table.add("env.render_quality", &S::render_quality, {"default", "fast"}, "dm_control's visuals, or fast");

@@ -29,6 +29,7 @@ struct TrainerSettings {
   bool video = false;                 // DIR/videos/eval_<env_step>.mp4 of each evaluation's first episode
   int probe_samples = 256;            // pseudo-action probe at each evaluation (train.csv); 0 = none
   int probe_pixel_samples = 32;       // of those, how many also get a pixel error (pixel runs)
+  bool probe_best = true;             // search the best constant action too (most of a probe's cost)
   // ---- env ----
   int action_repeat = 0;              // K; 0 = the task's default
   int render_size = 100;              // rendered frame height and width (crops give 84)

@@ -95,6 +95,19 @@ TEST(ProbeCommand, SacRunNeedsItsSkippedFramesStored) {
   const auto report = nlohmann::json::parse(result.out);
   EXPECT_TRUE(report["candidates"]["idm"].is_null());  // plain SAC carries no IDM
   EXPECT_TRUE(report["candidates"]["average"].is_object());
+
+  // --no-best: no search, and the same draws give every other candidate the same numbers.
+  const auto quick = run_skipframe("probe --run " + stored + " --samples 32 --no-best --json");
+  ASSERT_EQ(quick.exit_status, 0) << quick.err;
+  const auto without = nlohmann::json::parse(quick.out);
+  EXPECT_TRUE(report["candidates"]["best"].is_object());
+  EXPECT_TRUE(without["candidates"]["best"].is_null());
+  for (const char* name : {"recorded", "average", "hold", "random"}) {
+    EXPECT_EQ(without["candidates"][name]["state_error"], report["candidates"][name]["state_error"]) << name;
+  }
+  const auto table = run_skipframe("probe --run " + stored + " --samples 8 --no-best");
+  ASSERT_EQ(table.exit_status, 0) << table.err;
+  EXPECT_NE(table.out.find("(--no-best)"), std::string::npos) << table.out;
 }
 
 // --as-of-env-step: the checkpoint's store and the trainer's seed give back train.csv's probe row

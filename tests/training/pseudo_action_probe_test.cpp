@@ -11,6 +11,7 @@
 #include "buffers/replay_store.h"
 #include "core/trainer/pseudo_action_probe.h"
 #include "core/random_state.h"
+#include "core/trainer/trainer_settings.h"
 #include "envs/action_repeat.h"
 #include "envs/dmc_env.h"
 #include "envs/random_actions.h"
@@ -185,6 +186,36 @@ TEST(PseudoActionProbe, MedianAndWorstSampleComeFromTheOldestTransitionsAsked) {
   EXPECT_THROW(probe_pseudo_actions(store, *env, agent, options), UsageError);
 }
 
+// The best constant's search is most of a probe's replays; leaving it out must not move anything
+// else, or a run that skips it would log numbers not comparable with one that does not.
+TEST(PseudoActionProbe, LeavingOutTheBestSearchChangesNoOtherCandidate) {
+  auto env = make_env("cartpole-swingup", EnvOptions{});
+  const int k = 8;
+  ReplayStore store(probe_store_options(env->spec(), k));
+  std::mt19937_64 generator(21);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  fill(store, *env, k, 1, [&] { return std::vector<double>{uniform(generator)}; });
+  ModelFreeAgent agent;
+  ProbeOptions options;
+  options.samples = 30;
+  options.seed = 4;
+  const ProbeResult with_best = probe_pseudo_actions(store, *env, agent, options);
+  options.include_best = false;
+  const ProbeResult without = probe_pseudo_actions(store, *env, agent, options);
+  ASSERT_EQ(with_best.candidates.count("best"), 1u);
+  EXPECT_EQ(without.candidates.count("best"), 0u);
+  EXPECT_EQ(without.candidates.size(), with_best.candidates.size() - 1);
+  for (const auto& entry : without.candidates) {
+    const CandidateError& other = with_best.candidates.at(entry.first);
+    EXPECT_EQ(entry.second.state_error, other.state_error) << entry.first;
+    EXPECT_EQ(entry.second.median_state_error, other.median_state_error) << entry.first;
+    EXPECT_EQ(entry.second.worst.env_step, other.worst.env_step) << entry.first;
+    EXPECT_EQ(entry.second.worst.coordinate, other.worst.coordinate) << entry.first;
+  }
+  EXPECT_GT(without.candidates.at("random").state_error, 0.0);  // there was something to compare
+  EXPECT_TRUE(probe_json(without)["candidates"]["best"].is_null());
+}
+
 TEST(PseudoActionProbe, PixelErrorIsZeroForTheRecordedSequence) {
   EnvOptions env_options;
   env_options.observation_kind = ObservationKind::Pixels;
@@ -258,6 +289,33 @@ TEST(PseudoActionProbe, TrainerLogsTheProbeAtEachEvaluation) {
     EXPECT_EQ(train[row][column("probe_random_pixel_error")], "nan");  // states: nothing rendered
   }
   EXPECT_EQ(probed_rows, 2);
+}
+
+TEST(PseudoActionProbe, TrainerLeavesTheBestColumnsNanWhenTheSearchIsOff) {
+  Config config = testing::state_cartpole_run("sac_avg", 1, 400, 400);
+  config.set_int("run.probe_samples", 32);
+  config.set_bool("run.probe_best", false);
+  config.set_int("train.seed_agent_steps", 16);
+  config.set_int("train.batch_size", 8);
+  config.set_int("agent.hidden_dim", 32);
+  const auto dir = fresh_run_dir("probe_without_best");
+  execute_run(prepare_run(config), dir);
+  const auto train = read_csv(dir / "train.csv");
+  const std::size_t step = testing::column_index(train[0], "env_step");
+  const std::size_t best = testing::column_index(train[0], "probe_best_state_error");
+  const std::size_t average = testing::column_index(train[0], "probe_average_state_error");
+  ASSERT_LT(best, train[0].size());
+  ASSERT_LT(average, train[0].size());
+  int probed_rows = 0;
+  for (std::size_t row = 1; row < train.size(); ++row) {
+    if (train[row][step] != "400") continue;
+    ++probed_rows;
+    EXPECT_EQ(train[row][best], "nan");
+    EXPECT_GT(std::stod(train[row][average]), 0.0);  // the probe itself still ran
+  }
+  EXPECT_EQ(probed_rows, 1);
+  // config.toml keeps the choice, so a resumed run goes on without the search too.
+  EXPECT_FALSE(trainer_settings_from(Config::load_file(dir / "config.toml")).probe_best);
 }
 
 // reach-duplo's free brick (a quaternion MuJoCo normalises in place) on contact-rich steps, and
