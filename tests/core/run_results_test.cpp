@@ -346,7 +346,8 @@ TEST(ReferenceCurves, TheSameAgentFromTwoFilesIsLabelledByFile) {
 
 // The peers' own files reproduce the numbers method.md §3.3 computed from them with the same rule.
 TEST(ReferenceCurves, ReproducesMethodMdFromTheSharedScoreFiles) {
-  const fs::path scores = "/work/shared/reference/scores";
+  // The project's shared/ folder sits beside its checkout.
+  const fs::path scores = fs::path(SKIPFRAME_SOURCE_DIR).parent_path() / "shared" / "reference" / "scores";
   if (!fs::exists(scores / "drqv2_cartpole_swingup.csv") || !fs::exists(scores / "dmc_planet_bench.csv")) {
     GTEST_SKIP() << "the shared reference scores are not on this machine";
   }
