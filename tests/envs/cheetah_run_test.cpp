@@ -1,5 +1,5 @@
 // cheetah-run against dm_control 1.0.7 (suite/cheetah.py, cheetah.xml; facts in
-// /work/shared/reference/dmc_tasks.md §3.1): spec, model, reset draws and settling, observation
+// shared/reference/dmc_tasks.md §3.1): spec, model, reset draws and settling, observation
 // layout and the reward's closed form clip(speed / 10, 0, 1).
 #include <gtest/gtest.h>
 
