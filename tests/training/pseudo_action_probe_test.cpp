@@ -57,6 +57,13 @@ void fill(ReplayStore& store, DmcEnv& env, int k, int episodes, Policy policy) {
   }
 }
 
+// `fill` with actions drawn uniformly in cartpole's [-1, 1] from a generator seeded `seed`.
+void fill_uniform(ReplayStore& store, DmcEnv& env, int k, int episodes, std::uint64_t seed) {
+  std::mt19937_64 generator(seed);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  fill(store, env, k, episodes, [&] { return std::vector<double>{uniform(generator)}; });
+}
+
 TEST(PseudoActionProbe, ConstantActionReproducesItsOwnRolloutExactly) {
   auto env = make_env("cheetah-run", EnvOptions{});
   env->reset(3);
@@ -148,9 +155,7 @@ TEST(PseudoActionProbe, MedianAndWorstSampleComeFromTheOldestTransitionsAsked) {
   auto env = make_env("cartpole-swingup", EnvOptions{});
   const int k = 8;
   ReplayStore store(probe_store_options(env->spec(), k));
-  std::mt19937_64 generator(3);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  fill(store, *env, k, 2, [&] { return std::vector<double>{uniform(generator)}; });
+  fill_uniform(store, *env, k, 2, 3);
   ModelFreeAgent agent;
   ProbeOptions options;
   options.samples = 40;
@@ -192,9 +197,7 @@ TEST(PseudoActionProbe, LeavingOutTheBestSearchChangesNoOtherCandidate) {
   auto env = make_env("cartpole-swingup", EnvOptions{});
   const int k = 8;
   ReplayStore store(probe_store_options(env->spec(), k));
-  std::mt19937_64 generator(21);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  fill(store, *env, k, 1, [&] { return std::vector<double>{uniform(generator)}; });
+  fill_uniform(store, *env, k, 1, 21);
   ModelFreeAgent agent;
   ProbeOptions options;
   options.samples = 30;
