@@ -4,7 +4,8 @@
 // one, each replayed on the simulator against the recorded skipped-frame transitions, with each
 // candidate's mean, median and worst sample. --as-of-env-step probes again what the trainer probed
 // at an earlier evaluation (the D2 transitions held then, the same draws), from the checkpoint's
-// store, to dissect a number in train.csv. Reads the run; writes nothing there.
+// store, to dissect a number in train.csv (and, like the trainer, leaves best out of a run trained with
+// run.probe_best = false). Reads the run; writes nothing there.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -111,6 +112,8 @@ void run_probe_command(const ProbeArgs& args) {
     options.pixel_samples = settings.probe_pixel_samples;
     options.seed = in_training_probe_seed(settings.seed, at);
     options.d2_oldest = logged->d2_size;
+    // A run trained with run.probe_best = false logged no best, so there is nothing to reproduce.
+    options.include_best = settings.probe_best && !args.no_best;
     // The IDM is the checkpoint's: the one the trainer asked only when the checkpoint is that step's.
     options.include_idm = at == checkpoint_steps;
   }
@@ -143,7 +146,8 @@ void run_probe_command(const ProbeArgs& args) {
     std::vector<std::string> row;
     if (found == result.candidates.end()) {
       const bool idm_left_out = name == "idm" && logged && logged->state_error.count("idm") > 0;
-      const char* why = name == "best" ? "(--no-best)" : idm_left_out ? "(not this step's IDM)" : "(no IDM)";
+      const char* best_why = args.no_best ? "(--no-best)" : "(run.probe_best = false)";
+      const char* why = name == "best" ? best_why : idm_left_out ? "(not this step's IDM)" : "(no IDM)";
       row = {name, why, "-", "-", "-", "-"};
     } else {
       const CandidateError& error = found->second;

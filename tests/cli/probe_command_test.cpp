@@ -166,6 +166,30 @@ TEST(ProbeCommand, AsOfEnvStepReproducesTheTrainersProbeRow) {
   EXPECT_NE(full.err.find("D2 is full"), std::string::npos) << full.err;
 }
 
+// A run trained without the best search logged no best; --as-of-env-step follows the run's setting
+// rather than spending most of its time on a number train.csv cannot be compared with.
+TEST(ProbeCommand, AsOfEnvStepFollowsTheRunsProbeBestSetting) {
+  const std::string dir =
+      train_short_run("as_of_no_best", "sac_avg", "--set run.probe_best=false --set run.probe_samples=16");
+  const auto again = run_skipframe("probe --run " + dir + " --as-of-env-step 600 --json");
+  ASSERT_EQ(again.exit_status, 0) << again.err;
+  const auto report = nlohmann::json::parse(again.out);
+  EXPECT_TRUE(report["candidates"]["best"].is_null()) << report.dump();
+  EXPECT_FALSE(report["logged_state_error"].contains("best")) << report.dump();
+  for (const char* name : {"recorded", "average", "hold", "random"}) {
+    const double logged = report["logged_state_error"][name].get<double>();
+    EXPECT_NEAR(report["candidates"][name]["state_error"].get<double>(), logged, 1e-9 * std::abs(logged) + 1e-300)
+        << name;
+  }
+  const auto table = run_skipframe("probe --run " + dir + " --as-of-env-step 600");
+  ASSERT_EQ(table.exit_status, 0) << table.err;
+  EXPECT_NE(table.out.find("(run.probe_best = false)"), std::string::npos) << table.out;
+  // The run's own checkpoint, probed afresh, still searches best unless told not to.
+  const auto fresh = run_skipframe("probe --run " + dir + " --samples 8 --json");
+  ASSERT_EQ(fresh.exit_status, 0) << fresh.err;
+  EXPECT_TRUE(nlohmann::json::parse(fresh.out)["candidates"]["best"].is_object());
+}
+
 TEST(ProbeCommand, BadInputIsRefusedNamingIt) {
   const auto missing = run_skipframe("probe --run /nonexistent/run");
   EXPECT_EQ(missing.exit_status, 2);
