@@ -113,7 +113,7 @@ void run_probe_command(const ProbeArgs& args) {
     options.seed = in_training_probe_seed(settings.seed, at);
     options.d2_oldest = logged->d2_size;
     // A run trained with run.probe_best = false logged no best, so there is nothing to reproduce.
-    options.include_best = settings.probe_best && !args.no_best;
+    options.include_best = options.include_best && settings.probe_best;
     // The IDM is the checkpoint's: the one the trainer asked only when the checkpoint is that step's.
     options.include_idm = at == checkpoint_steps;
   }

@@ -30,6 +30,14 @@ std::string train_short_run(const std::string& name, const std::string& method, 
   return dir;
 }
 
+// --as-of-env-step's replayed mean of one candidate against the one train.csv logged, which keeps
+// 10 significant digits.
+void expect_replays_the_logged_mean(const nlohmann::json& report, const char* name) {
+  const double logged = report["logged_state_error"][name].get<double>();
+  EXPECT_NEAR(report["candidates"][name]["state_error"].get<double>(), logged, 1e-9 * std::abs(logged) + 1e-300)
+      << name;
+}
+
 TEST(ProbeCommand, SacIdmRunGivesEveryCandidate) {
   const std::string dir = train_short_run("sac_idm", "sac_idm");
   const auto result = run_skipframe("probe --run " + dir + " --samples 64 --json");
@@ -124,10 +132,7 @@ TEST(ProbeCommand, AsOfEnvStepReproducesTheTrainersProbeRow) {
   const auto& logged = report["logged_state_error"];
   for (const char* name : {"recorded", "average", "best", "hold", "random"}) {
     ASSERT_TRUE(logged.contains(name)) << name << " " << report.dump();
-    // train.csv keeps 10 significant digits.
-    EXPECT_NEAR(report["candidates"][name]["state_error"].get<double>(), logged[name].get<double>(),
-                1e-9 * std::abs(logged[name].get<double>()) + 1e-300)
-        << name;
+    expect_replays_the_logged_mean(report, name);
     const auto& worst = report["candidates"][name]["worst"];
     EXPECT_GE(worst["state_error"].get<double>(), report["candidates"][name]["median_state_error"].get<double>());
     EXPECT_LE(worst["env_step"].get<std::int64_t>(), 300) << name;  // from what D2 held at 300
@@ -176,11 +181,7 @@ TEST(ProbeCommand, AsOfEnvStepFollowsTheRunsProbeBestSetting) {
   const auto report = nlohmann::json::parse(again.out);
   EXPECT_TRUE(report["candidates"]["best"].is_null()) << report.dump();
   EXPECT_FALSE(report["logged_state_error"].contains("best")) << report.dump();
-  for (const char* name : {"recorded", "average", "hold", "random"}) {
-    const double logged = report["logged_state_error"][name].get<double>();
-    EXPECT_NEAR(report["candidates"][name]["state_error"].get<double>(), logged, 1e-9 * std::abs(logged) + 1e-300)
-        << name;
-  }
+  for (const char* name : {"recorded", "average", "hold", "random"}) expect_replays_the_logged_mean(report, name);
   const auto table = run_skipframe("probe --run " + dir + " --as-of-env-step 600");
   ASSERT_EQ(table.exit_status, 0) << table.err;
   EXPECT_NE(table.out.find("(run.probe_best = false)"), std::string::npos) << table.out;
