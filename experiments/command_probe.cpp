@@ -1,11 +1,13 @@
 // `skipframe probe --run DIR [--samples N] [--pixel-samples P] [--seed S | --as-of-env-step E]
-// [--no-best] [--json]`: the pseudo-action probe (core/trainer/pseudo_action_probe.h) on a run's newest
+// [--no-best] [--scale samples|d2] [--json]`: the pseudo-action probe (core/trainer/pseudo_action_probe.h) on a run's newest
 // checkpoint: its agent's IDM, the window average, the best constant, the held action and a random
 // one, each replayed on the simulator against the recorded skipped-frame transitions, with each
 // candidate's mean, median and worst sample. --as-of-env-step probes again what the trainer probed
 // at an earlier evaluation (the D2 transitions held then, the same draws), from the checkpoint's
 // store, to dissect a number in train.csv (and, like the trainer, leaves best out of a run trained with
-// run.probe_best = false). Reads the run; writes nothing there.
+// run.probe_best = false). --scale picks whose spread scales each coordinate (the run's
+// run.probe_scale unless given): with --as-of-env-step and the other choice, the same draws are
+// scored the other way beside what train.csv logged. Reads the run; writes nothing there.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -32,6 +34,7 @@ struct ProbeArgs {
   std::uint64_t seed = 1;
   std::optional<std::int64_t> as_of_env_step;
   bool no_best = false;
+  std::string scale;  // empty: the run's run.probe_scale
   bool json = false;
 };
 
@@ -90,6 +93,9 @@ void run_probe_command(const ProbeArgs& args) {
   options.pixel_samples = args.pixel_samples;
   options.seed = args.seed;
   options.include_best = !args.no_best;
+  options.scale = args.scale.empty() ? parse_probe_scale(settings.probe_scale, "the run's run.probe_scale")
+                                     : parse_probe_scale(args.scale, "--scale");
+  const ProbeScale logged_scale = parse_probe_scale(settings.probe_scale, "the run's run.probe_scale");
   std::optional<LoggedProbe> logged;
   if (args.as_of_env_step) {
     const std::int64_t at = *args.as_of_env_step;
@@ -125,6 +131,7 @@ void run_probe_command(const ProbeArgs& args) {
     if (logged) {
       json["as_of_env_step"] = *args.as_of_env_step;
       json["logged_state_error"] = logged->state_error;
+      json["logged_scale"] = probe_scale_name(logged_scale);
     }
     json["run"] = args.run;
     json["task"] = settings.task;
@@ -134,12 +141,18 @@ void run_probe_command(const ProbeArgs& args) {
     fmt::print("{}\n", json.dump(2));
     return;
   }
-  fmt::print("{} {} {} seed {}, {} env step {}: {} skipped-frame transitions (K = {}), {} rendered\n",
+  fmt::print("{} {} {} seed {}, {} env step {}: {} skipped-frame transitions (K = {}), {} rendered; scales: the {}\n",
              settings.task, settings.method, settings.obs, settings.seed,
              logged ? "as the trainer probed it at" : "checkpoint at", result.env_steps, result.samples,
-             result.action_repeat, result.pixel_samples);
+             result.action_repeat, result.pixel_samples,
+             result.scale == ProbeScale::D2 ? "spread over every D2 transition drawn from" : "samples' spread");
   std::vector<std::string> header = {"candidate", "state_error", "median", "pixel_error", "worst", "worst sample"};
-  if (logged) header.insert(header.begin() + 2, "train.csv");
+  if (logged) {
+    // Scored another way than the trainer scored it, train.csv's column is named by its scale.
+    header.insert(header.begin() + 2, result.scale == logged_scale
+                                          ? std::string("train.csv")
+                                          : fmt::format("train.csv ({})", probe_scale_name(logged_scale)));
+  }
   std::vector<std::vector<std::string>> rows;
   for (const std::string& name : probe_candidate_names()) {
     const auto found = result.candidates.find(name);
@@ -191,6 +204,11 @@ void add_probe_command(CLI::App& app) {
       ->excludes(pixel_samples);
   command->add_flag("--no-best", args->no_best,
                    "Leave out the best constant's search (most of the probe's time; the others are unchanged)");
+  command
+      ->add_option("--scale", args->scale,
+                   "Each coordinate's scale: the probed samples' spread (samples) or every D2 transition's (d2); "
+                   "default: the run's run.probe_scale")
+      ->check(CLI::IsMember({"samples", "d2"}));
   command->add_flag("--json", args->json, "Print one JSON object");
   command->callback([args] { run_probe_command(*args); });
 }

@@ -380,6 +380,7 @@ void OffPolicyTrainer::run_probe() {
   options.samples = s.probe_samples;
   options.pixel_samples = s.probe_pixel_samples;
   options.include_best = s.probe_best;
+  options.scale = parse_probe_scale(s.probe_scale, "run.probe_scale");
   // Its own stream, so training never sees the probe's draws (in_training_probe_seed).
   options.seed = in_training_probe_seed(s.seed, counters_.env_steps);
   const ProbeResult result = probe_pseudo_actions(*store_, *probe_env_, agent_, options);

@@ -117,6 +117,16 @@ std::uint64_t in_training_probe_seed(int run_seed, std::int64_t env_steps) {
   return (static_cast<std::uint64_t>(run_seed) << 32) ^ (kProbeStream << 56) ^ static_cast<std::uint64_t>(env_steps);
 }
 
+std::string probe_scale_name(ProbeScale scale) { return scale == ProbeScale::D2 ? "d2" : "samples"; }
+
+ProbeScale parse_probe_scale(const std::string& text, const std::string& what) {
+  if (text == "samples") return ProbeScale::Samples;
+  if (text == "d2") return ProbeScale::D2;
+  usage_error("{} = \"{}\" is not a probe scale: it must be \"samples\" (the probed samples' spread) or \"d2\" "
+              "(the spread over every D2 transition drawn from)",
+              what, text);
+}
+
 const std::vector<std::string>& probe_candidate_names() {
   static const std::vector<std::string> names = {"recorded", "idm", "average", "best", "hold", "random"};
   return names;
@@ -210,14 +220,26 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, DmcEnv& env, Agent& agent, 
     const double* end_state = store.physics_state(frames[i].second);
     targets[i].assign(end_state + first, end_state + first + coordinates);
   }
+  // Each coordinate's spread over the recorded end states of the samples, or of every D2
+  // transition drawn from.
+  std::vector<const double*> spread_states;
+  if (options.scale == ProbeScale::D2) {
+    spread_states.reserve(static_cast<std::size_t>(population));
+    for (std::int64_t j = 0; j < population; ++j) {
+      spread_states.push_back(store.physics_state(store.newest_frame_ids(ReplayView::D2, j).second) + first);
+    }
+  } else {
+    for (const std::vector<double>& target : targets) spread_states.push_back(target.data());
+  }
+  const double count = static_cast<double>(spread_states.size());
   std::vector<double> scale(coordinates, 0.0);
   for (int d = 0; d < coordinates; ++d) {
     double mean = 0.0;
-    for (int i = 0; i < n; ++i) mean += targets[i][d];
-    mean /= n;
+    for (const double* state : spread_states) mean += state[d];
+    mean /= count;
     double variance = 0.0;
-    for (int i = 0; i < n; ++i) variance += (targets[i][d] - mean) * (targets[i][d] - mean);
-    scale[d] = std::max(std::sqrt(variance / n), kMinimumScale);
+    for (const double* state : spread_states) variance += (state[d] - mean) * (state[d] - mean);
+    scale[d] = std::max(std::sqrt(variance / count), kMinimumScale);
   }
 
   for (int i = 0; i < n; ++i) {
@@ -300,6 +322,7 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, DmcEnv& env, Agent& agent, 
 
   ProbeResult result;
   result.samples = n;
+  result.scale = options.scale;
   result.pixel_samples = rendered;
   result.action_repeat = k;
   result.env_steps = store.env_steps_added();
@@ -319,6 +342,7 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, DmcEnv& env, Agent& agent, 
 nlohmann::json probe_json(const ProbeResult& result) {
   nlohmann::json json;
   json["samples"] = result.samples;
+  json["scale"] = probe_scale_name(result.scale);
   json["pixel_samples"] = result.pixel_samples;
   json["action_repeat"] = result.action_repeat;
   json["env_steps"] = result.env_steps;

@@ -17,8 +17,11 @@
 //
 // state_error: per sample, the root mean square over the qpos and qvel coordinates of
 // (reached - recorded) / scale, each coordinate's scale being the standard deviation of the
-// recorded end states over the probed samples (so every coordinate counts alike, whatever its
-// units); averaged over samples, with the median and the worst sample beside the mean, which one
+// recorded end states (so every coordinate counts alike, whatever its units) over the probed
+// samples (ProbeScale::Samples) or over every D2 transition the probe draws from (ProbeScale::D2:
+// a coordinate that moves in few windows, a brick lying still in nearly all, then does not get a
+// scale near zero from the 256 drawn ones, which lets one window that moves it swamp the mean);
+// averaged over samples, with the median and the worst sample beside the mean, which one
 // wild sample can dominate (a contact that goes another way under one candidate). pixel_error (pixel runs, the first pixel_samples samples): the
 // mean absolute difference, in [0, 1], between the rendered reached state and the stored frame
 // o_{u+K}. The probe draws from its own generator: it never changes what training samples.
@@ -36,6 +39,16 @@
 
 namespace skipframe {
 
+// Whose recorded end states give each coordinate its scale.
+enum class ProbeScale {
+  Samples,  // the probed samples' (the default, and what runs log unless run.probe_scale = "d2")
+  D2,       // every D2 transition the probe draws from (all held, or the d2_oldest oldest)
+};
+// "samples" or "d2".
+std::string probe_scale_name(ProbeScale scale);
+// UsageError naming `what` (a setting or an option), the value and the choices for anything else.
+ProbeScale parse_probe_scale(const std::string& text, const std::string& what);
+
 struct ProbeOptions {
   int samples = 256;        // D2 transitions, drawn uniformly with replacement
   int pixel_samples = 32;   // of those (the first ones), how many are rendered for pixel_error
@@ -48,6 +61,7 @@ struct ProbeOptions {
   // other candidates once each, so it is most of what a probe costs; leaving it out changes no
   // other candidate's numbers (the samples and the random actions are drawn the same).
   bool include_best = true;
+  ProbeScale scale = ProbeScale::Samples;
 };
 
 // The sample with the largest state error of a candidate, and the coordinate that contributed most.
@@ -70,6 +84,7 @@ struct CandidateError {
 
 struct ProbeResult {
   int samples = 0;
+  ProbeScale scale = ProbeScale::Samples;
   int pixel_samples = 0;
   int action_repeat = 0;
   std::int64_t env_steps = 0;  // env steps the store had taken in when probed
@@ -95,7 +110,7 @@ std::string probe_unavailable_reason(const ReplayStore& store);
 // empty, samples < 1, or d2_oldest is negative or more than D2 holds.
 ProbeResult probe_pseudo_actions(ReplayStore& store, DmcEnv& env, Agent& agent, const ProbeOptions& options);
 
-// {"samples": N, "pixel_samples": P, "action_repeat": K, "env_steps": E, "candidates": {"recorded":
+// {"samples": N, "scale": "samples" or "d2", "pixel_samples": P, "action_repeat": K, "env_steps": E, "candidates": {"recorded":
 // {"state_error": mean, "median_state_error": m, "worst": {"state_error", "d2_position",
 // "env_step", "offset", "coordinate", "deviation", "scale"}, "pixel_error": y or null}, ...,
 // "idm": {...} or null}}

@@ -62,6 +62,10 @@ SettingsTable<TrainerSettings> build_table() {
   table.add("run.probe_best", &S::probe_best,
             "also search each probed sample's best constant action (44 x action dims + 2 replays a "
             "sample, the other candidates 1 each); false leaves train.csv's probe_best columns nan");
+  table.add("run.probe_scale", &S::probe_scale, {"samples", "d2"},
+            "each coordinate's scale in the probe's state error: the spread of the probed samples' recorded "
+            "end states, or of every D2 transition's (a coordinate that moves in few windows then keeps a "
+            "scale above near zero)");
   table.add("env.action_repeat", &S::action_repeat, 0, 1000, "K; 0 = the task's default");
   table.add("env.render_size", &S::render_size, 8, 1024, "rendered frame height and width");
   table.add("env.render_quality", &S::render_quality, {"default", "fast"}, "dm_control's visuals, or fast");

@@ -30,6 +30,7 @@ struct TrainerSettings {
   int probe_samples = 256;            // pseudo-action probe at each evaluation (train.csv); 0 = none
   int probe_pixel_samples = 32;       // of those, how many also get a pixel error (pixel runs)
   bool probe_best = true;             // search the best constant action too (most of a probe's cost)
+  std::string probe_scale = "samples";  // coordinates' scales: the probed samples' spread, or all of D2's
   // ---- env ----
   int action_repeat = 0;              // K; 0 = the task's default
   int render_size = 100;              // rendered frame height and width (crops give 84)

@@ -191,6 +191,42 @@ TEST(ProbeCommand, AsOfEnvStepFollowsTheRunsProbeBestSetting) {
   EXPECT_TRUE(nlohmann::json::parse(fresh.out)["candidates"]["best"].is_object());
 }
 
+// A run that logs with run.probe_scale = "d2" is probed again the same way by default; --scale
+// scores the same draws the other way, and the table then names train.csv's scale.
+TEST(ProbeCommand, ScaleFollowsTheRunUnlessGiven) {
+  const std::string dir = train_short_run("scale_d2", "sac_avg",
+                                          "--set run.probe_scale=d2 --set run.probe_best=false --set run.probe_samples=16");
+  const auto again = run_skipframe("probe --run " + dir + " --as-of-env-step 600 --json");
+  ASSERT_EQ(again.exit_status, 0) << again.err;
+  const auto report = nlohmann::json::parse(again.out);
+  EXPECT_EQ(report["scale"], "d2");
+  EXPECT_EQ(report["logged_scale"], "d2");
+  for (const char* name : {"recorded", "average", "hold", "random"}) expect_replays_the_logged_mean(report, name);
+
+  const auto other = run_skipframe("probe --run " + dir + " --as-of-env-step 600 --scale samples --json");
+  ASSERT_EQ(other.exit_status, 0) << other.err;
+  const auto by_samples = nlohmann::json::parse(other.out);
+  EXPECT_EQ(by_samples["scale"], "samples");
+  EXPECT_EQ(by_samples["logged_scale"], "d2");
+  // The same samples: their worst one is the same window, only its scale differs.
+  EXPECT_EQ(by_samples["candidates"]["random"]["worst"]["env_step"], report["candidates"]["random"]["worst"]["env_step"]);
+  EXPECT_NE(by_samples["candidates"]["random"]["state_error"].get<double>(),
+            report["candidates"]["random"]["state_error"].get<double>());
+  const auto table = run_skipframe("probe --run " + dir + " --as-of-env-step 600 --scale samples");
+  ASSERT_EQ(table.exit_status, 0) << table.err;
+  EXPECT_NE(table.out.find("train.csv (d2)"), std::string::npos) << table.out;
+
+  const auto bad = run_skipframe("probe --run " + dir + " --scale median");
+  EXPECT_EQ(bad.exit_status, 2) << bad.out;
+  EXPECT_NE(bad.err.find("--scale"), std::string::npos) << bad.err;
+  const auto bad_setting = run_skipframe("train --task cartpole-swingup --method sac --obs states --env-steps 10 --out " +
+                                         fresh_temp_dir("probe_bad_scale") + "/run --set run.probe_scale=median");
+  EXPECT_EQ(bad_setting.exit_status, 2);
+  EXPECT_NE(bad_setting.err.find("run.probe_scale"), std::string::npos) << bad_setting.err;
+  EXPECT_NE(bad_setting.err.find("median"), std::string::npos) << bad_setting.err;
+  EXPECT_NE(bad_setting.err.find("d2"), std::string::npos) << bad_setting.err;
+}
+
 TEST(ProbeCommand, BadInputIsRefusedNamingIt) {
   const auto missing = run_skipframe("probe --run /nonexistent/run");
   EXPECT_EQ(missing.exit_status, 2);

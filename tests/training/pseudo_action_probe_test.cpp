@@ -3,12 +3,14 @@
 // window average, and the trainer logs the probe at its evaluations.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <set>
 #include <string>
 
 #include "buffers/replay_store.h"
+#include "core/errors.h"
 #include "core/trainer/pseudo_action_probe.h"
 #include "core/random_state.h"
 #include "core/trainer/trainer_settings.h"
@@ -217,6 +219,73 @@ TEST(PseudoActionProbe, LeavingOutTheBestSearchChangesNoOtherCandidate) {
   }
   EXPECT_GT(without.candidates.at("random").state_error, 0.0);  // there was something to compare
   EXPECT_TRUE(probe_json(without)["candidates"]["best"].is_null());
+}
+
+// One probed sample leaves every coordinate's spread over the samples at zero, so the samples
+// scale falls to its floor and any miss counts millions of scales; the d2 scale is each
+// coordinate's spread over every transition drawn from, and recorded stays exact under either.
+TEST(PseudoActionProbe, D2ScaleIsTheSpreadOverEveryTransitionDrawnFrom) {
+  auto env = make_env("cartpole-swingup", EnvOptions{});
+  const int k = 8;
+  ReplayStore store(probe_store_options(env->spec(), k));
+  fill_uniform(store, *env, k, 1, 31);
+  ModelFreeAgent agent;
+  ProbeOptions options;
+  options.samples = 1;
+  options.seed = 6;
+  options.d2_oldest = 200;
+  options.include_best = false;
+  const ProbeResult by_samples = probe_pseudo_actions(store, *env, agent, options);
+  options.scale = ProbeScale::D2;
+  const ProbeResult by_d2 = probe_pseudo_actions(store, *env, agent, options);
+  EXPECT_EQ(by_samples.scale, ProbeScale::Samples);
+  EXPECT_EQ(by_d2.scale, ProbeScale::D2);
+  EXPECT_EQ(probe_json(by_d2)["scale"], "d2");
+  EXPECT_EQ(probe_json(by_samples)["scale"], "samples");
+
+  // The spread of each of cartpole's coordinates (qpos slider, hinge_1; qvel slider, hinge_1)
+  // over the recorded end states of the 200 oldest D2 transitions, worked out here independently.
+  const std::vector<std::string> coordinates = {"qpos slider", "qpos hinge_1", "qvel slider", "qvel hinge_1"};
+  std::vector<double> spread(coordinates.size());
+  for (std::size_t d = 0; d < coordinates.size(); ++d) {
+    std::vector<double> values;
+    for (std::int64_t j = 0; j < 200; ++j) {
+      values.push_back(store.physics_state(store.newest_frame_ids(ReplayView::D2, j).second)[1 + d]);
+    }
+    double mean = 0.0, squares = 0.0;
+    for (double v : values) mean += v / values.size();
+    for (double v : values) squares += (v - mean) * (v - mean) / values.size();
+    spread[d] = std::sqrt(squares);
+    ASSERT_GT(spread[d], 1e-3) << coordinates[d];
+  }
+  for (const char* name : {"average", "hold", "random"}) {
+    const WorstSample& samples_worst = by_samples.candidates.at(name).worst;
+    const WorstSample& d2_worst = by_d2.candidates.at(name).worst;
+    EXPECT_EQ(samples_worst.scale, 1e-6) << name;  // one sample: no spread, the floor
+    // The same sample and the same reached state, only scaled differently.
+    EXPECT_EQ(d2_worst.env_step, samples_worst.env_step) << name;
+    const auto at = std::find(coordinates.begin(), coordinates.end(), d2_worst.coordinate);
+    ASSERT_NE(at, coordinates.end()) << d2_worst.coordinate;
+    EXPECT_NEAR(d2_worst.scale, spread[at - coordinates.begin()], 1e-12 * spread[at - coordinates.begin()]) << name;
+    // The root mean square over 4 coordinates of which this one is the largest term.
+    const double largest = std::abs(d2_worst.deviation) / d2_worst.scale;
+    const double error = by_d2.candidates.at(name).state_error;
+    EXPECT_LE(error, largest * (1 + 1e-12)) << name;
+    EXPECT_GE(error, largest / 2 * (1 - 1e-12)) << name;
+    EXPECT_GT(by_samples.candidates.at(name).state_error, 1000.0 * error) << name;
+  }
+  EXPECT_LT(by_d2.candidates.at("recorded").state_error, 1e-5);
+
+  EXPECT_EQ(parse_probe_scale("d2", "x"), ProbeScale::D2);
+  try {
+    parse_probe_scale("median", "run.probe_scale");
+    ADD_FAILURE() << "accepted";
+  } catch (const UsageError& e) {
+    const std::string text = e.what();
+    EXPECT_NE(text.find("run.probe_scale"), std::string::npos) << text;
+    EXPECT_NE(text.find("median"), std::string::npos) << text;
+    EXPECT_NE(text.find("\"samples\""), std::string::npos) << text;
+  }
 }
 
 TEST(PseudoActionProbe, PixelErrorIsZeroForTheRecordedSequence) {
