@@ -1,6 +1,6 @@
 // `skipframe probe --run DIR [--samples N] [--pixel-samples P] [--seed S | --as-of-env-step E]
-// [--no-best] [--scale samples|d2] [--json]`: the pseudo-action probe (core/trainer/pseudo_action_probe.h) on a run's newest
-// checkpoint: its agent's IDM, the window average, the best constant, the held action and a random
+// [--no-best] [--scale samples|d2] [--json]`: the pseudo-action probe
+// (core/trainer/pseudo_action_probe.h) on a run's newest checkpoint: its agent's IDM, the window average, the best constant, the held action and a random
 // one, each replayed on the simulator against the recorded skipped-frame transitions, with each
 // candidate's mean, median and worst sample. --as-of-env-step probes again what the trainer probed
 // at an earlier evaluation (the D2 transitions held then, the same draws), from the checkpoint's
@@ -93,9 +93,8 @@ void run_probe_command(const ProbeArgs& args) {
   options.pixel_samples = args.pixel_samples;
   options.seed = args.seed;
   options.include_best = !args.no_best;
-  options.scale = args.scale.empty() ? parse_probe_scale(settings.probe_scale, "the run's run.probe_scale")
-                                     : parse_probe_scale(args.scale, "--scale");
   const ProbeScale logged_scale = parse_probe_scale(settings.probe_scale, "the run's run.probe_scale");
+  options.scale = args.scale.empty() ? logged_scale : parse_probe_scale(args.scale, "--scale");
   std::optional<LoggedProbe> logged;
   if (args.as_of_env_step) {
     const std::int64_t at = *args.as_of_env_step;

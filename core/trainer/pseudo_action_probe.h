@@ -110,8 +110,8 @@ std::string probe_unavailable_reason(const ReplayStore& store);
 // empty, samples < 1, or d2_oldest is negative or more than D2 holds.
 ProbeResult probe_pseudo_actions(ReplayStore& store, DmcEnv& env, Agent& agent, const ProbeOptions& options);
 
-// {"samples": N, "scale": "samples" or "d2", "pixel_samples": P, "action_repeat": K, "env_steps": E, "candidates": {"recorded":
-// {"state_error": mean, "median_state_error": m, "worst": {"state_error", "d2_position",
+// {"samples": N, "scale": "samples" or "d2", "pixel_samples": P, "action_repeat": K, "env_steps": E,
+// "candidates": {"recorded": {"state_error": mean, "median_state_error": m, "worst": {"state_error", "d2_position",
 // "env_step", "offset", "coordinate", "deviation", "scale"}, "pixel_error": y or null}, ...,
 // "idm": {...} or null}}
 nlohmann::json probe_json(const ProbeResult& result);
