@@ -7,7 +7,9 @@
 #include <filesystem>
 #include <map>
 
+#include "core/config.h"
 #include "core/csv_table.h"
+#include "core/errors.h"
 #include "core/env_step_text.h"
 #include "core/text_table.h"
 #include "core/trainer/pseudo_action_probe.h"
@@ -37,6 +39,34 @@ ProbeRows read_probe_rows(const std::filesystem::path& run_directory) {
 }
 
 namespace {
+
+// The run.probe_scale a run's probes were logged with ("samples" for a run begun before the
+// setting existed, as the trainer resolves it on resume); empty for a source without config.toml
+// (a peer's CSV), which logged no probes.
+std::string logged_probe_scale(const std::filesystem::path& source) {
+  const std::filesystem::path config = source / "config.toml";
+  if (!std::filesystem::is_regular_file(config)) return "";
+  return Config::load_file(config).get_string("run.probe_scale", "samples");
+}
+
+// The scale all of a group's seeds logged with: a mean over seeds scaled two ways would mix two
+// measures, so that is refused, naming a run of each.
+std::string group_probe_scale(const CurveGroup& group) {
+  std::string scale, first_source;
+  for (const SeedCurve& seed : group.seeds) {
+    const std::string seed_scale = logged_probe_scale(seed.source);
+    if (seed_scale.empty()) continue;
+    if (scale.empty()) {
+      scale = seed_scale;
+      first_source = seed.source;
+    } else if (seed_scale != scale) {
+      usage_error("the runs of {} {} logged their probes with different scales: {} with run.probe_scale = {}, {} "
+                  "with {}; report them apart",
+                  group.task, group.label, first_source, scale, seed.source, seed_scale);
+    }
+  }
+  return scale;
+}
 
 // "mean ± std (n)", "(n/N)" when only n of the N seeds have reached the step; "-" without values.
 std::string format_cell(const SeedStatistic& statistic) {
@@ -91,15 +121,25 @@ std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::v
   }
   std::vector<std::string> kinds = {"state_error"};
   if (any_pixels) kinds.push_back("pixel_error");
+  std::vector<std::string> scales(runs.size());
+  std::vector<std::string> distinct_scales;
+  for (std::size_t g = 0; g < runs.size(); ++g) {
+    scales[g] = group_probe_scale(runs[g]);
+    const bool seen = std::find(distinct_scales.begin(), distinct_scales.end(), scales[g]) != distinct_scales.end();
+    if (!scales[g].empty() && !seen) distinct_scales.push_back(scales[g]);
+  }
+  // A scale column only when the groups shown differ in it; the note under the table says which.
+  const bool scale_column = distinct_scales.size() > 1;
 
   std::vector<std::string> header = {"task", "method", "env step"};
+  if (scale_column) header.push_back("scale");
   for (const std::string& kind : kinds) {
     for (const std::string& candidate : probe_candidate_names()) {
       header.push_back(kinds.size() > 1 ? fmt::format("{} ({})", candidate, kind == "state_error" ? "state" : "pixel")
                                         : candidate);
     }
   }
-  std::vector<ColumnAlign> align(3, ColumnAlign::Left);
+  std::vector<ColumnAlign> align(scale_column ? 4 : 3, ColumnAlign::Left);
   align.resize(header.size(), ColumnAlign::Right);
 
   std::vector<std::vector<std::string>> rows;
@@ -112,23 +152,33 @@ std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::v
     }
     for (std::int64_t step : steps) {
       std::vector<std::string> row = {runs[g].task, runs[g].label, format_env_step(step)};
+      if (scale_column) row.push_back(scales[g].empty() ? "-" : scales[g]);
       // The rule of the return tables: each seed's last probe at or before the step, once the seed
       // has trained up to the step.
       for (const CurveGroup& column : columns) row.push_back(format_cell(statistic_at(column, step)));
       rows.push_back(row);
     }
   }
+  const std::string scale_note =
+      scale_column ? "each coordinate scaled by the spread of the recorded end states over the probed samples "
+                     "(samples) or over every D2 transition drawn from (d2), as the scale column says (run.probe_scale)"
+      : distinct_scales.size() == 1 && distinct_scales.front() == "d2"
+          ? "each coordinate scaled by the spread of the recorded end states over every D2 transition drawn from "
+            "(run.probe_scale = d2)"
+          : "each coordinate scaled by the spread of the recorded end states over the probed samples "
+            "(run.probe_scale = samples)";
   return format_table(header, rows, align, markdown ? TableStyle::Markdown : TableStyle::Plain) +
          "\nPseudo-action probe (docs/architecture.md): normalised state error reached by replaying skipped-frame "
-         "transitions with each candidate action, mean ± population std over seeds (seeds counted), each seed's last "
-         "probe at or before the step. recorded is the zero-error check; - where not measured (idm: agents without "
-         "an IDM).\n";
+         "transitions with each candidate action, " + scale_note + "; mean ± population std over seeds (seeds "
+         "counted), each seed's last probe at or before the step. recorded is the zero-error check; - where not "
+         "measured (idm: agents without an IDM).\n";
 }
 
 std::vector<CurveGroup> probe_curves(const std::vector<CurveGroup>& runs, const std::string& kind) {
   std::vector<CurveGroup> curves;
   for (const CurveGroup& group : runs) {
     if (group.reference) continue;
+    group_probe_scale(group);  // refuses a group whose seeds logged with different scales
     std::vector<ProbeRows> seeds;
     for (const SeedCurve& seed : group.seeds) seeds.push_back(read_probe_rows(seed.source));
     for (const std::string& candidate : probe_candidate_names()) {

@@ -21,7 +21,10 @@ ProbeRows read_probe_rows(const std::filesystem::path& run_directory);
 
 // Each seed contributes its last probe at or before the step, once it has trained up to the step
 // (the rule of the return tables).
-// Runs without probes (no probe columns, or none measured yet) show "-".
+// Runs without probes (no probe columns, or none measured yet) show "-". The note under the table
+// names the scale the runs logged with (run.probe_scale), and a scale column appears when the
+// groups differ in it; UsageError for a group whose seeds logged with different scales (as for
+// probe_curves).
 std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::vector<std::int64_t>& steps,
                                bool markdown);
 

@@ -209,12 +209,43 @@ TEST(ProbeCommand, ScaleFollowsTheRunUnlessGiven) {
   EXPECT_EQ(by_samples["scale"], "samples");
   EXPECT_EQ(by_samples["logged_scale"], "d2");
   // The same samples: their worst one is the same window, only its scale differs.
-  EXPECT_EQ(by_samples["candidates"]["random"]["worst"]["env_step"], report["candidates"]["random"]["worst"]["env_step"]);
+  EXPECT_EQ(by_samples["candidates"]["random"]["worst"]["env_step"],
+            report["candidates"]["random"]["worst"]["env_step"]);
   EXPECT_NE(by_samples["candidates"]["random"]["state_error"].get<double>(),
             report["candidates"]["random"]["state_error"].get<double>());
   const auto table = run_skipframe("probe --run " + dir + " --as-of-env-step 600 --scale samples");
   ASSERT_EQ(table.exit_status, 0) << table.err;
   EXPECT_NE(table.out.find("train.csv (d2)"), std::string::npos) << table.out;
+
+  // report --probe names the scale; seeds of one group logged two ways are not averaged together,
+  // and groups that differ in it get a scale column.
+  const std::string by_samples_run =
+      train_short_run("scale_samples", "sac_avg", "--set run.probe_best=false --set run.probe_samples=16");
+  const auto mixed = run_skipframe("report " + dir + " " + by_samples_run + " --probe --at 600");
+  EXPECT_EQ(mixed.exit_status, 2) << mixed.out;
+  EXPECT_NE(mixed.err.find("different scales"), std::string::npos) << mixed.err;
+  EXPECT_NE(mixed.err.find(by_samples_run), std::string::npos) << mixed.err;
+  const auto mixed_plot = run_skipframe("plot " + dir + " " + by_samples_run + " --probe state_error --out " +
+                                        fresh_temp_dir("probe_scale_plot") + "/probe.png");
+  EXPECT_EQ(mixed_plot.exit_status, 2) << mixed_plot.out;
+  EXPECT_NE(mixed_plot.err.find("different scales"), std::string::npos) << mixed_plot.err;
+  const auto alone = run_skipframe("report " + dir + " --probe --at 600");
+  ASSERT_EQ(alone.exit_status, 0) << alone.err;
+  EXPECT_NE(alone.out.find("run.probe_scale = d2"), std::string::npos) << alone.out;
+  const std::string other_method = train_short_run(
+      "scale_sac", "sac", "--set run.probe_best=false --set run.probe_samples=16 --set buffer.skipped_frames=store");
+  const auto two_groups = run_skipframe("report " + dir + " " + other_method + " --probe --at 600");
+  ASSERT_EQ(two_groups.exit_status, 0) << two_groups.err;
+  std::istringstream lines(two_groups.out);
+  std::string line, header, sac_row, sac_avg_row;
+  while (std::getline(lines, line)) {
+    if (header.empty() && line.find("env step") != std::string::npos) header = line;
+    if (line.find(" sac_avg ") != std::string::npos) sac_avg_row = line;
+    else if (line.find(" sac ") != std::string::npos) sac_row = line;
+  }
+  EXPECT_NE(header.find("scale"), std::string::npos) << two_groups.out;
+  EXPECT_NE(sac_avg_row.find(" d2 "), std::string::npos) << two_groups.out;
+  EXPECT_NE(sac_row.find(" samples "), std::string::npos) << two_groups.out;
 
   const auto bad = run_skipframe("probe --run " + dir + " --scale median");
   EXPECT_EQ(bad.exit_status, 2) << bad.out;
