@@ -208,9 +208,9 @@ TEST(ProbeCommand, ScaleFollowsTheRunUnlessGiven) {
   const auto by_samples = nlohmann::json::parse(other.out);
   EXPECT_EQ(by_samples["scale"], "samples");
   EXPECT_EQ(by_samples["logged_scale"], "d2");
-  // The same samples: their worst one is the same window, only its scale differs.
-  EXPECT_EQ(by_samples["candidates"]["random"]["worst"]["env_step"],
-            report["candidates"]["random"]["worst"]["env_step"]);
+  // The same draws, scored the other way.
+  EXPECT_EQ(by_samples["samples"], report["samples"]);
+  EXPECT_EQ(by_samples["candidates"]["recorded"]["state_error"].get<double>(), 0.0);
   EXPECT_NE(by_samples["candidates"]["random"]["state_error"].get<double>(),
             report["candidates"]["random"]["state_error"].get<double>());
   const auto table = run_skipframe("probe --run " + dir + " --as-of-env-step 600 --scale samples");
