@@ -118,8 +118,8 @@ TEST(ProbeCommand, SacRunNeedsItsSkippedFramesStored) {
   EXPECT_NE(table.out.find("(--no-best)"), std::string::npos) << table.out;
 }
 
-// --as-of-env-step: the checkpoint's store and the trainer's seed give back train.csv's probe row
-// at an earlier evaluation exactly (cartpole's K = 8, so evaluations at 304 and the final 600; the
+// --as-of-env-step (and --every-evaluation, for each logged step): the checkpoint's store and the
+// trainer's seed give back train.csv's probe row at an earlier evaluation exactly (cartpole's K = 8, so evaluations at 304 and the final 600; the
 // IDM only at the checkpoint's own step, since it has trained on after 304).
 TEST(ProbeCommand, AsOfEnvStepReproducesTheTrainersProbeRow) {
   const std::string dir = train_short_run("as_of", "sac_idm", "--set run.eval_every=304 --set run.probe_samples=24");
@@ -152,6 +152,34 @@ TEST(ProbeCommand, AsOfEnvStepReproducesTheTrainersProbeRow) {
   EXPECT_NE(table.out.find("train.csv"), std::string::npos) << table.out;
   EXPECT_NE(table.out.find("not this step's IDM"), std::string::npos) << table.out;
 
+  // --every-evaluation: both evaluations at once, each row the one --as-of-env-step gives.
+  const auto every = run_skipframe("probe --run " + dir + " --every-evaluation --json");
+  ASSERT_EQ(every.exit_status, 0) << every.err;
+  const auto evaluations = nlohmann::json::parse(every.out)["evaluations"];
+  ASSERT_EQ(evaluations.size(), 2u) << every.out;
+  EXPECT_EQ(evaluations[0]["as_of_env_step"], 304);
+  EXPECT_EQ(evaluations[1]["as_of_env_step"], 600);
+  EXPECT_EQ(evaluations[0]["candidates"], report["candidates"]);
+  EXPECT_EQ(evaluations[1]["candidates"], final_report["candidates"]);
+  EXPECT_EQ(evaluations[0]["logged_state_error"], report["logged_state_error"]);
+  const auto every_table = run_skipframe("probe --run " + dir + " --every-evaluation");
+  ASSERT_EQ(every_table.exit_status, 0) << every_table.err;
+  std::istringstream every_lines(every_table.out);
+  std::string every_line;
+  int step_rows = 0;
+  while (std::getline(every_lines, every_line)) {
+    const auto first = every_line.find_first_not_of(' ');
+    if (first == std::string::npos) continue;
+    if (every_line.compare(first, 4, "304 ") == 0 || every_line.compare(first, 4, "600 ") == 0) {
+      ++step_rows;
+      EXPECT_EQ(std::count(every_line.begin(), every_line.end(), '/'), 6) << every_line;  // replayed / logged
+    }
+  }
+  EXPECT_EQ(step_rows, 2) << every_table.out;
+  const auto every_with_step = run_skipframe("probe --run " + dir + " --every-evaluation --as-of-env-step 304");
+  EXPECT_EQ(every_with_step.exit_status, 2);
+  EXPECT_NE(every_with_step.err.find("--every-evaluation"), std::string::npos) << every_with_step.err;
+
   // A step without a probe names the steps that have one; the option fixes samples and seed.
   const auto unprobed = run_skipframe("probe --run " + dir + " --as-of-env-step 450");
   EXPECT_EQ(unprobed.exit_status, 2);
@@ -169,6 +197,10 @@ TEST(ProbeCommand, AsOfEnvStepReproducesTheTrainersProbeRow) {
   const auto full = run_skipframe("probe --run " + small + " --as-of-env-step 304");
   EXPECT_EQ(full.exit_status, 2);
   EXPECT_NE(full.err.find("D2 is full"), std::string::npos) << full.err;
+  const auto every_full = run_skipframe("probe --run " + small + " --every-evaluation");
+  EXPECT_EQ(every_full.exit_status, 2);
+  EXPECT_NE(every_full.err.find("--every-evaluation (env step 304)"), std::string::npos) << every_full.err;
+  EXPECT_NE(every_full.err.find("D2 is full"), std::string::npos) << every_full.err;
 }
 
 // A run trained without the best search logged no best; --as-of-env-step follows the run's setting
