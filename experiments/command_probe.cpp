@@ -74,14 +74,15 @@ LoggedProbe logged_probe(const ProbeRows& rows, const std::filesystem::path& run
   return logged;
 }
 
-// The options that draw what the trainer drew at env step `at` (its samples, seed and the D2 it
-// held then), refused where the checkpoint's store can no longer give that back.
+// An evaluation after the checkpoint's env step is not in its store.
 void check_reached_by_checkpoint(const ReplayStore& store, std::int64_t at, const std::string& what) {
   if (at < 0 || at > store.env_steps_added()) {
     usage_error("{} is out of range: the checkpoint is at env step {}", what, store.env_steps_added());
   }
 }
 
+// The options that draw what the trainer drew at env step `at` (its samples, seed and the D2 it
+// held then), refused where the checkpoint's store can no longer give that back.
 ProbeOptions as_of_options(ProbeOptions options, const TrainerSettings& settings, const ReplayStore& store,
                            const LoggedProbe& logged, std::int64_t at, const std::string& what) {
   check_reached_by_checkpoint(store, at, what);
