@@ -82,10 +82,10 @@ void check_reached_by_checkpoint(const ReplayStore& store, std::int64_t at, cons
 }
 
 // The options that draw what the trainer drew at env step `at` (its samples, seed and the D2 it
-// held then), refused where the checkpoint's store can no longer give that back.
+// held then), refused where the checkpoint's store can no longer give that back. The caller has
+// already checked that the checkpoint reached `at`.
 ProbeOptions as_of_options(ProbeOptions options, const TrainerSettings& settings, const ReplayStore& store,
                            const LoggedProbe& logged, std::int64_t at, const std::string& what) {
-  check_reached_by_checkpoint(store, at, what);
   const std::int64_t checkpoint_steps = store.env_steps_added();
   // D2 drops its oldest transitions only once full; until then its oldest N are what it held at N.
   if (at < checkpoint_steps && store.d2_size() >= store.d2_capacity()) {
@@ -148,19 +148,16 @@ void print_every_evaluation(const ProbeArgs& args, const TrainerSettings& settin
   std::vector<ProbeOptions> options;
   for (const auto& row : rows) {
     const std::string what = fmt::format("--every-evaluation (env step {})", row.first);
+    check_reached_by_checkpoint(store, row.first, what);
     evaluations.emplace_back(row.first, logged_probe(rows, args.run, row.first, what));
     options.push_back(as_of_options(base, settings, store, evaluations.back().second, row.first, what));
   }
   nlohmann::json json_rows = nlohmann::json::array();
   std::vector<std::vector<std::string>> table_rows;
-  int samples = 0;
-  int action_repeat = 0;
   for (std::size_t i = 0; i < evaluations.size(); ++i) {
     const auto& [at, logged] = evaluations[i];
     ProbeResult result = probe_pseudo_actions(store, env, *method.agent, options[i]);
     result.env_steps = at;
-    samples = result.samples;
-    action_repeat = result.action_repeat;
     if (args.json) {
       json_rows.push_back(as_of_json(result, at, logged, logged_scale));
       continue;
@@ -187,7 +184,8 @@ void print_every_evaluation(const ProbeArgs& args, const TrainerSettings& settin
   fmt::print("{} {} {} seed {}: the trainer's probe at each of {} evaluations, again from the checkpoint ({} "
              "skipped-frame transitions each, K = {}); scales: the {}; each cell: this probe's mean / train.csv's "
              "({}){}\n",
-             settings.task, settings.method, settings.obs, settings.seed, evaluations.size(), samples, action_repeat,
+             settings.task, settings.method, settings.obs, settings.seed, evaluations.size(), settings.probe_samples,
+             store.options().action_repeat,
              scale_text(base.scale), probe_scale_name(logged_scale),
              evaluations.size() > 1 ? "; the IDM only at the checkpoint's step, whose IDM it is" : "");
   std::vector<std::string> header = {"env step", "d2_size"};

@@ -119,8 +119,9 @@ TEST(ProbeCommand, SacRunNeedsItsSkippedFramesStored) {
 }
 
 // --as-of-env-step (and --every-evaluation, for each logged step): the checkpoint's store and the
-// trainer's seed give back train.csv's probe row at an earlier evaluation exactly (cartpole's K = 8, so evaluations at 304 and the final 600; the
-// IDM only at the checkpoint's own step, since it has trained on after 304).
+// trainer's seed give back train.csv's probe row at an earlier evaluation exactly (cartpole's
+// K = 8, so evaluations at 304 and the final 600; the IDM only at the checkpoint's own step,
+// since it has trained on after 304).
 TEST(ProbeCommand, AsOfEnvStepReproducesTheTrainersProbeRow) {
   const std::string dir = train_short_run("as_of", "sac_idm", "--set run.eval_every=304 --set run.probe_samples=24");
   const auto earlier = run_skipframe("probe --run " + dir + " --as-of-env-step 304 --json");
