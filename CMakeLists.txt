@@ -1,8 +1,9 @@
 cmake_minimum_required(VERSION 3.25)
 project(skipframe VERSION 0.1.0 LANGUAGES C CXX)
 
-# Sources are globbed per layer (CONFIGURE_DEPENDS) so that adding a file to a folder never needs an
-# edit here: every layer folder is one library, every tests/<layer>/ folder is one test binary.
+# One folder is one library (docs/architecture.md, "Layers", has the table this file follows):
+# sources are globbed per folder (CONFIGURE_DEPENDS), so adding a file to a folder needs no edit
+# here; every tests/<layer>/ folder is one test binary. A library links only the layers below it.
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -13,17 +14,15 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
-option(SKIPFRAME_WITH_TORCH "Build the agents, the trainer and the commands that need LibTorch" ON)
-
-# An AddressSanitizer build (docs/architecture.md, "Sanitizer builds"): -DSKIPFRAME_SANITIZE=address
-# instruments every target of this project; the Debian libraries stay as they are.
-set(SKIPFRAME_SANITIZE "" CACHE STRING "Sanitizer to build with: address (empty: none)")
+# Sanitizer builds (docs/architecture.md, "Sanitizer builds"): -DSKIPFRAME_SANITIZE=address or
+# address,undefined instruments every target of this project; the Debian libraries stay as they are.
+set(SKIPFRAME_SANITIZE "" CACHE STRING "Sanitizers to build with: address, undefined or address,undefined (empty: none)")
 if(SKIPFRAME_SANITIZE)
-  if(NOT SKIPFRAME_SANITIZE STREQUAL "address")
-    message(FATAL_ERROR "SKIPFRAME_SANITIZE=${SKIPFRAME_SANITIZE} is not a sanitizer this build knows; "
-                        "allowed: address (or empty for none)")
+  if(NOT SKIPFRAME_SANITIZE MATCHES "^(address|undefined|address,undefined|undefined,address)$")
+    message(FATAL_ERROR "SKIPFRAME_SANITIZE=${SKIPFRAME_SANITIZE} is not a sanitizer set this build knows; "
+                        "allowed: address, undefined, address,undefined (or empty for none)")
   endif()
-  add_compile_options(-fsanitize=${SKIPFRAME_SANITIZE} -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=${SKIPFRAME_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=${SKIPFRAME_SANITIZE})
 endif()
 
@@ -58,73 +57,115 @@ add_custom_target(skipframe_git_commit
   BYPRODUCTS ${SKIPFRAME_GIT_COMMIT_SOURCE}
   COMMENT "Recording the source commit" VERBATIM)
 
-# ---- core: config, seeding, logging, timing, errors (no torch) ----
-file(GLOB SKIPFRAME_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/core/*.cpp)
-add_library(skipframe_core STATIC ${SKIPFRAME_CORE_SOURCES} ${SKIPFRAME_GIT_COMMIT_SOURCE})
-add_dependencies(skipframe_core skipframe_git_commit)
-target_include_directories(skipframe_core PUBLIC ${CMAKE_SOURCE_DIR})
-target_compile_definitions(skipframe_core PUBLIC
+# skipframe_layer(NAME FOLDER [REGISTERS] [TORCH] DEPENDS lib...): the library of one folder.
+# REGISTERS: its files register agents, relabelers, augmentations or tasks from static
+# initialisers, so every program links it whole (skipframe_link_registered below); otherwise the
+# linker would drop a file nothing names, and its registration with it.
+# TORCH: it includes LibTorch, whose header is precompiled once (skipframe_nn's) and reused.
+set(SKIPFRAME_REGISTERING_LIBRARIES "")
+function(skipframe_layer name folder)
+  cmake_parse_arguments(LAYER "REGISTERS;TORCH" "" "DEPENDS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${folder}/*.cpp)
+  list(FILTER sources EXCLUDE REGEX "/main\\.cpp$")
+  if(sources)
+    add_library(${name} STATIC ${sources})
+    target_link_libraries(${name} PUBLIC ${LAYER_DEPENDS})
+    if(LAYER_TORCH AND NOT name STREQUAL "skipframe_nn")
+      target_precompile_headers(${name} REUSE_FROM skipframe_nn)
+    endif()
+  else()
+    add_library(${name} INTERFACE)
+    target_link_libraries(${name} INTERFACE ${LAYER_DEPENDS})
+  endif()
+  define_property(TARGET PROPERTY SKIPFRAME_TORCH)
+  set_property(TARGET ${name} PROPERTY SKIPFRAME_TORCH ${LAYER_TORCH})
+  if(LAYER_REGISTERS AND sources)
+    set(SKIPFRAME_REGISTERING_LIBRARIES ${SKIPFRAME_REGISTERING_LIBRARIES} ${name} PARENT_SCOPE)
+  endif()
+endfunction()
+
+# ---- core/util: settings, errors, files, logs, timing, process set-up (no torch) ----
+skipframe_layer(skipframe_util core/util)
+target_sources(skipframe_util PRIVATE ${SKIPFRAME_GIT_COMMIT_SOURCE})
+add_dependencies(skipframe_util skipframe_git_commit)
+target_include_directories(skipframe_util PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_definitions(skipframe_util PUBLIC
   SKIPFRAME_VERSION="${PROJECT_VERSION}"
   SKIPFRAME_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_link_libraries(skipframe_core PUBLIC fmt::fmt spdlog::spdlog nlohmann_json::nlohmann_json
+target_link_libraries(skipframe_util PUBLIC fmt::fmt spdlog::spdlog nlohmann_json::nlohmann_json
   tomlplusplus::tomlplusplus PNG::PNG Threads::Threads)
 
-# ---- envs: physics, renderer, tasks, action repeat (no torch) ----
-file(GLOB_RECURSE SKIPFRAME_ENV_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/envs/*.cpp)
-add_library(skipframe_envs STATIC ${SKIPFRAME_ENV_SOURCES})
+# ---- envs: the Env seam, physics, renderer, ActionRepeat; envs/tasks: the tasks (no torch) ----
+skipframe_layer(skipframe_envs envs DEPENDS skipframe_util ${MUJOCO_LIBRARY} Eigen3::Eigen ${OSMESA_LIBRARY})
 target_include_directories(skipframe_envs PUBLIC ${MUJOCO_INCLUDE_DIR} ${OSMESA_INCLUDE_DIR})
 target_compile_definitions(skipframe_envs PUBLIC SKIPFRAME_MODEL_DIR="${CMAKE_SOURCE_DIR}/envs/models")
-target_link_libraries(skipframe_envs PUBLIC skipframe_core ${MUJOCO_LIBRARY} Eigen3::Eigen ${OSMESA_LIBRARY})
+skipframe_layer(skipframe_tasks envs/tasks REGISTERS DEPENDS skipframe_envs)
 
 # ---- buffers: frame store, D1/D2 views, batch assembly (no torch) ----
-file(GLOB SKIPFRAME_BUFFER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/buffers/*.cpp)
-if(SKIPFRAME_BUFFER_SOURCES)
-  add_library(skipframe_buffers STATIC ${SKIPFRAME_BUFFER_SOURCES})
-  target_link_libraries(skipframe_buffers PUBLIC skipframe_core PkgConfig::ZSTD PkgConfig::LZ4)
-else()
-  add_library(skipframe_buffers INTERFACE)
-  target_link_libraries(skipframe_buffers INTERFACE skipframe_core)
-endif()
+skipframe_layer(skipframe_buffers buffers DEPENDS skipframe_envs PkgConfig::ZSTD PkgConfig::LZ4)
 
-# ---- torch: networks, SAC, relabelers (agents/) and augmentations (augment/) ----
-# <torch/torch.h> costs ~20 s per translation unit here, so it is precompiled once for this library
-# (and reused by test_agents); headers outside agents/ and augment/ never include torch.
-if(SKIPFRAME_WITH_TORCH)
-  find_package(Torch REQUIRED)
-  file(GLOB SKIPFRAME_TORCH_SOURCES CONFIGURE_DEPENDS
-    ${CMAKE_SOURCE_DIR}/agents/*.cpp ${CMAKE_SOURCE_DIR}/augment/*.cpp)
-  add_library(skipframe_torch STATIC ${SKIPFRAME_TORCH_SOURCES})
-  # oneDNN, which LibTorch links for its convolutions, also runs the linear layers' products
-  # (agents/gemm_linear.h): found by its runtime name, as Debian's libtorch depends on it.
-  find_library(DNNL_LIBRARY NAMES dnnl libdnnl.so.3 libdnnl.so.2 REQUIRED)
-  target_link_libraries(skipframe_torch PUBLIC skipframe_envs skipframe_buffers ${TORCH_LIBRARIES} ${DNNL_LIBRARY})
-  target_compile_definitions(skipframe_torch PUBLIC SKIPFRAME_WITH_TORCH=1)
-  target_precompile_headers(skipframe_torch PRIVATE <torch/torch.h>)
-  # The fused Adam pass vectorises its square root only without errno (sqrt of a negative never
-  # happens there: its argument is a sum of squares); its own flags rule out the shared PCH.
-  set_source_files_properties(${CMAKE_SOURCE_DIR}/agents/fused_adam.cpp PROPERTIES
+# ---- agents/api: the Agent and Relabeler seams, methods and the registries (no torch) ----
+skipframe_layer(skipframe_agent_api agents/api DEPENDS skipframe_buffers)
+
+# ---- agents/relabelers: none, average, idm, oracle (no torch: they reach models through the seams) ----
+skipframe_layer(skipframe_relabelers agents/relabelers REGISTERS DEPENDS skipframe_agent_api)
+
+# ---- core/trainer: the off-policy loop over the seams above (no torch: agents come in by interface) ----
+skipframe_layer(skipframe_trainer core/trainer DEPENDS skipframe_agent_api skipframe_buffers skipframe_envs)
+
+# ---- torch: agents/nn (networks, optimizers, runtime), augment/, agents/sac, agents/drq ----
+# <torch/torch.h> costs ~20 s per translation unit here, so it is precompiled once (skipframe_nn)
+# and reused by every torch library and test; headers outside these folders never include torch.
+find_package(Torch REQUIRED)
+# oneDNN, which LibTorch links for its convolutions, also runs the linear layers' products
+# (agents/nn/gemm_linear.h): found by its runtime name, as Debian's libtorch depends on it.
+find_library(DNNL_LIBRARY NAMES dnnl libdnnl.so.3 libdnnl.so.2 REQUIRED)
+skipframe_layer(skipframe_nn agents/nn TORCH DEPENDS skipframe_agent_api ${TORCH_LIBRARIES} ${DNNL_LIBRARY})
+target_precompile_headers(skipframe_nn PRIVATE <torch/torch.h>)
+# The fused Adam pass vectorises its square root only without errno (sqrt of a negative never
+# happens there: its argument is a sum of squares); its own flags rule out the shared PCH.
+set_source_files_properties(${CMAKE_SOURCE_DIR}/agents/nn/fused_adam.cpp PROPERTIES
     COMPILE_OPTIONS "-fno-math-errno" SKIP_PRECOMPILE_HEADERS ON)
-  # Pulls agents/torch_allocator.cpp (LibTorch's CPU allocator, registered before main) into every
-  # program that links this library, including those that call nothing in it.
-  target_link_options(skipframe_torch INTERFACE "LINKER:-u,skipframe_torch_allocator_anchor")
-endif()
+# Pulls agents/nn/torch_allocator.cpp (LibTorch's CPU allocator, registered before main) into
+# every program that links this library, including those that call nothing in it.
+target_link_options(skipframe_nn INTERFACE "LINKER:-u,skipframe_torch_allocator_anchor")
+skipframe_layer(skipframe_augment augment REGISTERS TORCH DEPENDS skipframe_nn)
+skipframe_layer(skipframe_sac agents/sac REGISTERS TORCH DEPENDS skipframe_nn skipframe_augment)
+skipframe_layer(skipframe_drq agents/drq REGISTERS TORCH DEPENDS skipframe_sac)
 
-# ---- trainer: the off-policy loop over the seams above (no torch: agents come in by interface) ----
-file(GLOB SKIPFRAME_TRAINER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/core/trainer/*.cpp)
-add_library(skipframe_trainer STATIC ${SKIPFRAME_TRAINER_SOURCES})
-target_link_libraries(skipframe_trainer PUBLIC skipframe_envs skipframe_buffers)
+# ---- experiments: run, report, sweep, bench, cli (the program) ----
+skipframe_layer(skipframe_run experiments/run DEPENDS skipframe_trainer skipframe_agent_api skipframe_augment)
+skipframe_layer(skipframe_report experiments/report DEPENDS skipframe_trainer)
+skipframe_layer(skipframe_sweep experiments/sweep DEPENDS skipframe_run skipframe_report)
+skipframe_layer(skipframe_bench experiments/bench DEPENDS skipframe_sweep skipframe_sac)
+skipframe_layer(skipframe_cli experiments/cli DEPENDS skipframe_bench skipframe_sweep skipframe_report skipframe_run
+  CLI11::CLI11)
 
-# ---- the command-line program ----
-# Everything but main() is a library, so that tests can drive runs without the program.
-file(GLOB SKIPFRAME_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/experiments/*.cpp)
-list(FILTER SKIPFRAME_CLI_SOURCES EXCLUDE REGEX "/main\\.cpp$")
-add_library(skipframe_experiments STATIC ${SKIPFRAME_CLI_SOURCES})
-target_link_libraries(skipframe_experiments PUBLIC skipframe_trainer skipframe_envs skipframe_buffers CLI11::CLI11)
-if(SKIPFRAME_WITH_TORCH)
-  target_link_libraries(skipframe_experiments PUBLIC skipframe_torch)
-endif()
-add_executable(skipframe ${CMAKE_SOURCE_DIR}/experiments/main.cpp)
-target_link_libraries(skipframe PRIVATE skipframe_experiments)
+# Every program links the registering libraries whole, so each registration in them holds:
+# skipframe_link_registered(TARGET [TORCH]) (TORCH: also the agents and augmentations). The
+# archives go first on the link line inside --whole-archive; their later, ordinary appearances
+# (as other libraries' dependencies) then add nothing twice.
+function(skipframe_link_registered target)
+  cmake_parse_arguments(LINK "TORCH" "" "" ${ARGN})
+  set(libraries "")
+  foreach(library ${SKIPFRAME_REGISTERING_LIBRARIES})
+    get_target_property(torch_library ${library} SKIPFRAME_TORCH)
+    if(LINK_TORCH OR NOT torch_library)
+      list(APPEND libraries ${library})
+    endif()
+  endforeach()
+  target_link_libraries(${target} PRIVATE ${libraries})
+  set(flags "LINKER:--whole-archive")
+  foreach(library ${libraries})
+    list(APPEND flags "$<TARGET_FILE:${library}>")
+  endforeach()
+  list(APPEND flags "LINKER:--no-whole-archive")
+  target_link_options(${target} PRIVATE ${flags})
+endfunction()
+
+add_executable(skipframe ${CMAKE_SOURCE_DIR}/experiments/cli/main.cpp)
+target_link_libraries(skipframe PRIVATE skipframe_cli)
+skipframe_link_registered(skipframe TORCH)
 
 # ---- tests: one GoogleTest binary per tests/<layer>/ folder ----
 enable_testing()
@@ -134,18 +175,24 @@ foreach(test_dir ${SKIPFRAME_TEST_DIRS})
   if(IS_DIRECTORY ${test_dir})
     get_filename_component(layer ${test_dir} NAME)
     file(GLOB layer_test_sources CONFIGURE_DEPENDS ${test_dir}/*.cpp)
-    if((layer STREQUAL "agents" OR layer STREQUAL "training" OR layer STREQUAL "experiments") AND NOT SKIPFRAME_WITH_TORCH)
-      set(layer_test_sources "")  # the agent tests need LibTorch
+    set(torch_layer OFF)
+    if(layer STREQUAL "agents" OR layer STREQUAL "training" OR layer STREQUAL "experiments")
+      set(torch_layer ON)
     endif()
     if(layer_test_sources)
       add_executable(test_${layer} ${layer_test_sources} ${CMAKE_SOURCE_DIR}/tests/test_main.cpp)
       target_link_libraries(test_${layer} PRIVATE skipframe_trainer skipframe_envs skipframe_buffers GTest::gtest)
-      if(layer STREQUAL "training" OR layer STREQUAL "experiments")
-        target_link_libraries(test_${layer} PRIVATE skipframe_experiments)
+      if(layer STREQUAL "training" OR layer STREQUAL "experiments" OR layer STREQUAL "cli")
+        target_link_libraries(test_${layer} PRIVATE skipframe_cli)
       endif()
-      if(layer STREQUAL "agents" OR layer STREQUAL "training")
-        target_link_libraries(test_${layer} PRIVATE skipframe_torch)
-        target_precompile_headers(test_${layer} REUSE_FROM skipframe_torch)
+      if(torch_layer)
+        target_link_libraries(test_${layer} PRIVATE skipframe_drq skipframe_sac skipframe_bench)
+        target_precompile_headers(test_${layer} REUSE_FROM skipframe_nn)
+      endif()
+      if(torch_layer OR layer STREQUAL "cli")
+        skipframe_link_registered(test_${layer} TORCH)
+      else()
+        skipframe_link_registered(test_${layer})
       endif()
       target_include_directories(test_${layer} PRIVATE ${CMAKE_SOURCE_DIR})
       target_compile_definitions(test_${layer} PRIVATE SKIPFRAME_BINARY="$<TARGET_FILE:skipframe>")

@@ -1,13 +1,13 @@
 #pragma once
 // `center_crop`: the middle S x S of every frame, for training as for evaluation: what the
 // reference uses when use_aug is off (kornia CenterCrop(84) of the 100x100 render).
-#include "augment/augmentation.h"
+#include "augment/window_augmentation.h"
 
 namespace skipframe {
 
-class CenterCropAugmentation : public Augmentation {
+class CenterCropAugmentation : public WindowAugmentation {
  public:
-  CenterCropAugmentation(int output_size, std::uint64_t seed) : Augmentation("center_crop", output_size, seed) {}
+  CenterCropAugmentation(int output_size, std::uint64_t seed) : WindowAugmentation("center_crop", output_size, seed) {}
   bool is_deterministic() const override { return true; }
 
  protected:

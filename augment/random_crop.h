@@ -2,13 +2,13 @@
 // `random_crop` (RAD): an S x S window at a uniform offset, top in [0, H - S] and left in
 // [0, W - S] (both ends included, as kornia's RandomCrop draws them; RAD's numpy version excludes
 // the last offset), one window per sample for all its stacked frames. Evaluation: center crop.
-#include "augment/augmentation.h"
+#include "augment/window_augmentation.h"
 
 namespace skipframe {
 
-class RandomCropAugmentation : public Augmentation {
+class RandomCropAugmentation : public WindowAugmentation {
  public:
-  RandomCropAugmentation(int output_size, std::uint64_t seed) : Augmentation("random_crop", output_size, seed) {}
+  RandomCropAugmentation(int output_size, std::uint64_t seed) : WindowAugmentation("random_crop", output_size, seed) {}
   bool is_deterministic() const override { return false; }
 
  protected:

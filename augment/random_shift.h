@@ -3,14 +3,14 @@
 // then take an S x S window at a uniform offset in [0, 2 pad] per axis, one per sample for all its
 // stacked frames. DrQ renders at S directly; from a larger render we shift the center crop, not
 // the full frame, so that the padding semantics stay DrQ's. Evaluation: center crop.
-#include "augment/augmentation.h"
+#include "augment/window_augmentation.h"
 
 namespace skipframe {
 
-class RandomShiftAugmentation : public Augmentation {
+class RandomShiftAugmentation : public WindowAugmentation {
  public:
   RandomShiftAugmentation(int output_size, int pad, std::uint64_t seed)
-      : Augmentation("random_shift", output_size, seed), pad_(pad) {}
+      : WindowAugmentation("random_shift", output_size, seed), pad_(pad) {}
   bool is_deterministic() const override { return pad_ == 0; }
   int pad() const { return pad_; }
 

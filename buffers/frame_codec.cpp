@@ -11,7 +11,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "core/errors.h"
+#include "core/util/errors.h"
 
 namespace skipframe {
 namespace {

@@ -8,8 +8,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "core/binary_file.h"
-#include "core/errors.h"
+#include "core/util/binary_file.h"
+#include "core/util/errors.h"
 
 namespace skipframe {
 namespace {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <string>
 
-#include "core/errors.h"
+#include "core/util/errors.h"
 
 namespace skipframe {
 namespace {

@@ -39,6 +39,11 @@ struct ReplayOptions {
   // the pseudo-action probe; 0 keeps none.
   int physics_state_dim = 0;
 
+  // One label per D2 transition, written when its window closes (ReplayStore::set_stored_label)
+  // and handed out with it in D2 batches: what a relabeler computes once rather than per sample
+  // (the oracle's).
+  bool stored_labels = false;
+
   FrameCompression compression = FrameCompression::None;  // pixels only
   // With compression: every frame is encoded against its group's raw anchor frame; a group is
   // this many stored frames of one episode (FrameStore). 0 encodes each frame on its own.

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "buffers/uniform_index.h"
-#include "core/errors.h"
+#include "core/util/errors.h"
 
 namespace skipframe {
 namespace {
@@ -37,6 +37,7 @@ ReplayStore::ReplayStore(const ReplayOptions& options)
   if (options_.observation_kind == ObservationKind::States) state_frame_.resize(options_.frame_bytes());
   // Fill rows read an action's values, and the probe a physics state, through one pointer.
   actions_.set_record_size(static_cast<std::size_t>(options_.action_dim));
+  labels_.set_record_size(static_cast<std::size_t>(options_.action_dim));
   if (options_.physics_state_dim > 0) physics_.set_record_size(static_cast<std::size_t>(options_.physics_state_dim));
 }
 
@@ -81,8 +82,15 @@ std::int64_t ReplayStore::push_action(const std::vector<double>& action) {
 }
 
 void ReplayStore::push(FifoRing<Transition>& view, std::int64_t capacity, const Transition& transition) {
-  if (static_cast<std::int64_t>(view.size()) == capacity) view.pop_front();
+  const bool labelled = &view == &d2_ && has_stored_labels();
+  if (static_cast<std::int64_t>(view.size()) == capacity) {
+    view.pop_front();
+    if (labelled) labels_.pop_front(static_cast<std::size_t>(options_.action_dim));
+  }
   view.push_back(transition);
+  if (labelled) {
+    for (int d = 0; d < options_.action_dim; ++d) labels_.push_back(std::numeric_limits<float>::quiet_NaN());
+  }
 }
 
 void ReplayStore::begin_episode(const TimeStep& first) {
@@ -260,6 +268,8 @@ void ReplayStore::prepare_batch(TransitionBatch& batch, int batch_size, ReplayVi
     batch.window_second_actions.clear();
     batch.window_first_weights.clear();
   }
+  if (skipped && has_stored_labels()) batch.stored_labels.resize(action_values);
+  else batch.stored_labels.clear();
 }
 
 const FifoRing<ReplayStore::Transition>& ReplayStore::ring(ReplayView view) const {
@@ -291,7 +301,8 @@ void ReplayStore::sample(ReplayView view, int batch_size, std::mt19937_64& gener
       position = uniform_index(generator, transitions.size());
       prefetch_frames(transitions[position]);
     }
-    fill_row(transitions[current], view == ReplayView::D2, row, batch);
+    fill_row(transitions[current], view == ReplayView::D2 ? d2_.begin_id() + static_cast<std::int64_t>(current) : -1, row,
+             batch);
   }
 }
 
@@ -321,12 +332,13 @@ void ReplayStore::gather(ReplayView view, const std::vector<std::int64_t>& posit
   }
   prepare_batch(batch, static_cast<int>(positions.size()), view);
   for (std::size_t row = 0; row < positions.size(); ++row) {
-    fill_row(transitions[static_cast<std::size_t>(positions[row])], view == ReplayView::D2, static_cast<int>(row),
-             batch);
+    fill_row(transitions[static_cast<std::size_t>(positions[row])],
+             view == ReplayView::D2 ? d2_.begin_id() + positions[row] : -1, static_cast<int>(row), batch);
   }
 }
 
-void ReplayStore::fill_row(const Transition& transition, bool skipped, int row, TransitionBatch& batch) {
+void ReplayStore::fill_row(const Transition& transition, std::int64_t d2_id, int row, TransitionBatch& batch) {
+  const bool skipped = d2_id >= 0;
   const bool pixels = options_.observation_kind == ObservationKind::Pixels;
   auto* obs = pixels ? batch.obs_pixels.data() : reinterpret_cast<std::uint8_t*>(batch.obs_states.data());
   auto* next = pixels ? batch.next_obs_pixels.data() : reinterpret_cast<std::uint8_t*>(batch.next_obs_states.data());
@@ -361,6 +373,10 @@ void ReplayStore::fill_row(const Transition& transition, bool skipped, int row, 
       action_row[d] = std::numeric_limits<float>::quiet_NaN();
     }
     batch.window_first_weights[row] = transition.first_action_weight;
+    if (has_stored_labels()) {
+      const float* label = &labels_.at_id(d2_id * action_dim);
+      for (int d = 0; d < action_dim; ++d) batch.stored_labels[row * action_dim + d] = label[d];
+    }
   } else {
     for (int d = 0; d < action_dim; ++d) action_row[d] = first_action[d];
   }
@@ -390,6 +406,39 @@ const double* ReplayStore::physics_state(std::int64_t frame_id) const {
   return &physics_.at_id(frame_id * dim);
 }
 
+// ---- Stored labels ----
+
+ReplayStore::SkippedWindow ReplayStore::skipped_window(std::int64_t d2_id) const {
+  if (d2_id < d2_.begin_id() || d2_id >= d2_.end_id()) {
+    throw std::out_of_range(fmt::format("ReplayStore::skipped_window: D2 id {} is not held ([{}, {}))", d2_id,
+                                        d2_.begin_id(), d2_.end_id()));
+  }
+  const Transition& transition = d2_.at_id(d2_id);
+  SkippedWindow window;
+  window.start_frame = transition.obs_frame;
+  window.end_frame = transition.obs_frame + transition.next_frame_offset;
+  const int a = options_.action_dim;
+  const float* first = &actions_.at_id(transition.action * a);
+  const float* second = &actions_.at_id((transition.action + 1) * a);
+  window.first_action.assign(first, first + a);
+  window.second_action.assign(second, second + a);
+  window.first_weight = transition.first_action_weight;
+  window.reward = transition.reward;
+  return window;
+}
+
+void ReplayStore::set_stored_label(std::int64_t d2_id, const std::vector<double>& label) {
+  if (!has_stored_labels()) throw std::logic_error("ReplayStore::set_stored_label: this store keeps no labels");
+  if (d2_id != next_unlabelled() || d2_id >= d2_.end_id() || label.size() != static_cast<std::size_t>(options_.action_dim)) {
+    throw std::logic_error(fmt::format("ReplayStore::set_stored_label: D2 id {} with {} values; the next to label is {} "
+                                       "(of {}), with {}",
+                                       d2_id, label.size(), next_unlabelled(), d2_.end_id(), options_.action_dim));
+  }
+  float* out = &labels_.at_id(d2_id * options_.action_dim);
+  for (int d = 0; d < options_.action_dim; ++d) out[d] = static_cast<float>(label[d]);
+  labelled_end_ = d2_id + 1;
+}
+
 // ---- Accounting ----
 
 std::int64_t ReplayStore::held_env_steps() const {
@@ -405,7 +454,7 @@ ReplayMemory ReplayStore::memory() const {
   memory.frame_payload_bytes = frames_.payload_bytes();
   memory.frame_allocated_bytes = frames_.allocated_bytes();
   memory.index_bytes = static_cast<std::int64_t>(d1_.allocated_bytes() + d2_.allocated_bytes() +
-                                                 actions_.allocated_bytes());
+                                                 actions_.allocated_bytes() + labels_.allocated_bytes());
   memory.physics_bytes = static_cast<std::int64_t>(physics_.allocated_bytes());
   return memory;
 }

@@ -1,7 +1,7 @@
 #pragma once
 // ReplayStore: one FrameStore and the two replay buffers of the method as index views over it,
-// D1 (canonical transitions) and D2 (skipped-frame transitions). DESIGN.md "The method", "Exact
-// semantics" and "Memory"; docs/architecture.md "Replay storage" has the memory arithmetic.
+// D1 (canonical transitions) and D2 (skipped-frame transitions). docs/architecture.md "Replay
+// storage" states the semantics ("Exact semantics") and the memory arithmetic ("Where the bytes go").
 //
 // Indices. Within an episode, env step e = 0 is the reset frame o_0 and r_e is the reward of the
 // step that led to o_e. The agent decides at t = 0, K, 2K, ... and repeats a_t for K env steps.
@@ -34,6 +34,7 @@
 // same generator state gives the same batch), into a TransitionBatch whose arrays are sized on
 // first use and then reused: a call allocates nothing. A ReplayStore is not thread-safe: even
 // sampling uses its codec's contexts.
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <random>
@@ -109,6 +110,27 @@ class ReplayStore {
   const double* physics_state(std::int64_t frame_id) const;
   bool has_physics() const { return options_.physics_state_dim > 0; }
 
+  // ---- Stored labels (ReplayOptions::stored_labels) ----
+  // One label per D2 transition, written once, in order, after its window closes; D2 batches carry
+  // it in TransitionBatch::stored_labels (NaN while unwritten). D2 transitions are addressed here by
+  // global id: one per transition ever added, the oldest held is d2_begin_id().
+  bool has_stored_labels() const { return options_.stored_labels && has_d2(); }
+  std::int64_t d2_begin_id() const { return d2_.begin_id(); }
+  std::int64_t d2_end_id() const { return d2_.end_id(); }
+  // The first D2 transition without its label: [next_unlabelled(), d2_end_id()) await one.
+  std::int64_t next_unlabelled() const { return std::max(labelled_end_, d2_.begin_id()); }
+  // What labelling a D2 transition needs: the frames of o_u and o_{u+K} (physics_state() of each),
+  // its window's two actions, the first's weight (K - l) / K, and its recorded reward sum.
+  struct SkippedWindow {
+    std::int64_t start_frame = 0, end_frame = 0;
+    std::vector<double> first_action, second_action;
+    double first_weight = 1.0;
+    double reward = 0.0;
+  };
+  SkippedWindow skipped_window(std::int64_t d2_id) const;
+  // Writes the label of next_unlabelled() (std::logic_error for any other id or size).
+  void set_stored_label(std::int64_t d2_id, const std::vector<double>& label);
+
   // ---- Accounting ----
   std::int64_t env_steps_added() const { return env_steps_; }
   // Env steps from the oldest transition held (in either view) to the newest env step added.
@@ -156,7 +178,8 @@ class ReplayStore {
   void release_unneeded();
   void check_loaded_references(const std::string& file) const;
   const FifoRing<Transition>& ring(ReplayView view) const;  // UsageError when D2 is absent
-  void fill_row(const Transition& transition, bool skipped, int row, TransitionBatch& batch);
+  // `d2_id`: the transition's global D2 id (its stored label), -1 for D1.
+  void fill_row(const Transition& transition, std::int64_t d2_id, int row, TransitionBatch& batch);
   void prefetch_frames(const Transition& transition) const;
 
   ReplayOptions options_;
@@ -166,6 +189,8 @@ class ReplayStore {
   FifoRing<Transition> d2_;
   FifoRing<double> physics_;  // frame id f occupies [f * physics_state_dim, (f + 1) * physics_state_dim)
   FifoRing<float> actions_;  // action id a occupies elements [a * action_dim, (a + 1) * action_dim)
+  FifoRing<float> labels_;   // stored labels: D2 id d occupies [d * action_dim, (d + 1) * action_dim)
+  std::int64_t labelled_end_ = 0;  // D2 ids below it have their stored label
   EpisodeCursor episode_;
   std::vector<double> window_rewards_;   // r_{t-K+1..t}: the first half of the awaiting D2 window
   std::vector<std::uint8_t> state_frame_;  // scratch: a state vector as float32 bytes

@@ -11,14 +11,15 @@
 #include <vector>
 
 #include "buffers/replay_store.h"
-#include "core/binary_file.h"
-#include "core/errors.h"
+#include "core/util/binary_file.h"
+#include "core/util/errors.h"
 
 namespace skipframe {
 namespace {
 
 constexpr char kTag[] = "skipframe replay store";
-constexpr std::uint32_t kFormatVersion = 2;  // 2: physics states
+constexpr std::uint32_t kFormatVersion = 3;  // 2: physics states; 3: stored labels
+constexpr std::uint32_t kOldestReadable = 2;
 
 template <typename T>
 void write_ring(BinaryFileWriter& out, const FifoRing<T>& ring) {
@@ -45,8 +46,8 @@ struct SavedOption {
   std::int64_t value;
 };
 
-std::vector<SavedOption> layout_options(const ReplayOptions& options) {
-  return {{"observation_kind", static_cast<std::int64_t>(options.observation_kind)},
+std::vector<SavedOption> layout_options(const ReplayOptions& options, std::uint32_t version) {
+  std::vector<SavedOption> saved = {{"observation_kind", static_cast<std::int64_t>(options.observation_kind)},
           {"frame_height", options.frame_height},
           {"frame_width", options.frame_width},
           {"state_dim", options.state_dim},
@@ -59,6 +60,8 @@ std::vector<SavedOption> layout_options(const ReplayOptions& options) {
           {"compression", static_cast<std::int64_t>(options.compression)},
           {"reference_interval", options.reference_interval},
           {"physics_state_dim", options.physics_state_dim}};
+  if (version >= 3) saved.push_back({"stored_labels", options.stored_labels ? 1 : 0});
+  return saved;
 }
 
 }  // namespace
@@ -67,7 +70,7 @@ void ReplayStore::save(const std::filesystem::path& path) const {
   BinaryFileWriter out(path);
   out.write_string(kTag);
   out.write_value(kFormatVersion);
-  const std::vector<SavedOption> saved = layout_options(options_);
+  const std::vector<SavedOption> saved = layout_options(options_, kFormatVersion);
   out.write_value<std::uint32_t>(static_cast<std::uint32_t>(saved.size()));
   for (const SavedOption& option : saved) out.write_value(option.value);
 
@@ -84,6 +87,10 @@ void ReplayStore::save(const std::filesystem::path& path) const {
   write_ring(out, d2_);
   write_ring(out, actions_);
   write_ring(out, physics_);
+  if (has_stored_labels()) {
+    write_ring(out, labels_);
+    out.write_value(labelled_end_);
+  }
   frames_.save(out);
   out.commit();
 }
@@ -94,10 +101,12 @@ void ReplayStore::load(const std::filesystem::path& path) {
     const std::string file = path.string();
     if (in.read_string(64) != kTag) usage_error("{} is not a skipframe replay store", file);
     const auto version = in.read_value<std::uint32_t>();
-    if (version != kFormatVersion) {
-      usage_error("{} is replay store format {}; this build reads format {}", file, version, kFormatVersion);
+    if (version < kOldestReadable || version > kFormatVersion) {
+      usage_error("{} is replay store format {}; this build reads formats {} to {}", file, version, kOldestReadable,
+                  kFormatVersion);
     }
-    const std::vector<SavedOption> expected = layout_options(options_);
+    if (version < 3 && options_.stored_labels) usage_error("{} is replay store format {}, which keeps no stored labels", file, version);
+    const std::vector<SavedOption> expected = layout_options(options_, version);
     if (in.read_value<std::uint32_t>() != expected.size()) usage_error("{} is corrupt: unexpected option count", file);
     for (const SavedOption& option : expected) {
       const auto value = in.read_value<std::int64_t>();
@@ -124,6 +133,14 @@ void ReplayStore::load(const std::filesystem::path& path) {
     read_ring(in, d2_, d2_capacity(), "D2");
     read_ring(in, actions_, std::numeric_limits<std::int32_t>::max(), "the actions");
     read_ring(in, physics_, std::numeric_limits<std::int64_t>::max() / 2, "the physics states");
+    if (has_stored_labels()) {
+      read_ring(in, labels_, d2_capacity() * options_.action_dim, "the stored labels");
+      labelled_end_ = in.read_value<std::int64_t>();
+      if (labels_.begin_id() != d2_.begin_id() * options_.action_dim ||
+          labels_.end_id() != d2_.end_id() * options_.action_dim || labelled_end_ < 0 || labelled_end_ > d2_.end_id()) {
+        usage_error("{} is corrupt: its stored labels do not match its D2 transitions", file);
+      }
+    }
     frames_.load(in);
     if (options_.physics_state_dim > 0 &&
         (physics_.begin_id() != frames_.begin_id() * options_.physics_state_dim ||
@@ -161,6 +178,8 @@ void ReplayStore::clear() {
   d2_.reset(0);
   actions_.reset(0);
   physics_.reset(0);
+  labels_.reset(0);
+  labelled_end_ = 0;
   episode_ = EpisodeCursor{};
   window_rewards_.clear();
   env_steps_ = 0;

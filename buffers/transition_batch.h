@@ -38,6 +38,9 @@ struct TransitionBatch {
   // weight of the first, (K - l) / K; the second's weight is 1 - first. Empty for D1 batches.
   std::vector<float> window_first_actions, window_second_actions;  // [B, action_dim]
   std::vector<float> window_first_weights;                        // [B]
+  // D2 batches of a store with stored labels (ReplayOptions::stored_labels): the label written when
+  // each transition's window closed, NaN if none was; empty otherwise.
+  std::vector<float> stored_labels;                               // [B, action_dim]
 
   std::vector<std::int64_t> env_steps;  // [B]: global env-step index of each transition's start
 };

@@ -1,6 +1,6 @@
 #include "envs/action_repeat.h"
 
-#include "core/errors.h"
+#include "core/util/errors.h"
 
 namespace skipframe {
 

@@ -2,7 +2,7 @@
 // ActionRepeat: one agent step = the same action applied for K control steps.
 //
 // Unlike the usual wrapper it throws nothing away: every intermediate frame, reward and state is
-// returned, because skipframe trains on the skipped frames (DESIGN.md, "The method").
+// returned, because skipframe trains on the skipped frames (docs/architecture.md, "ActionRepeat").
 #include <vector>
 
 #include "envs/env.h"

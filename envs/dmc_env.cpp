@@ -1,8 +1,11 @@
 #include "envs/dmc_env.h"
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cmath>
 
-#include "core/errors.h"
+#include "core/util/errors.h"
 #include "envs/task_registry.h"
 
 namespace skipframe {
@@ -127,6 +130,27 @@ void DmcEnv::step_physics(const std::vector<double>& action) {
   validate_action(action);
   task_->apply_action(physics_, action);
   physics_.step(spec_.n_sub_steps);
+}
+
+std::vector<std::string> DmcEnv::coordinate_names() const {
+  const mjModel& model = *physics_.model();
+  std::vector<std::string> names;
+  names.reserve(static_cast<std::size_t>(model.nq + model.nv));
+  for (const bool velocity : {false, true}) {
+    const int total = velocity ? model.nv : model.nq;
+    for (int j = 0; j < model.njnt; ++j) {
+      const int begin = velocity ? model.jnt_dofadr[j] : model.jnt_qposadr[j];
+      int end = total;
+      for (int other = 0; other < model.njnt; ++other) {
+        const int address = velocity ? model.jnt_dofadr[other] : model.jnt_qposadr[other];
+        if (address > begin) end = std::min(end, address);
+      }
+      const char* joint = mj_id2name(&model, mjOBJ_JOINT, j);
+      const std::string name = fmt::format("{} {}", velocity ? "qvel" : "qpos", joint ? joint : fmt::format("joint{}", j));
+      for (int i = begin; i < end; ++i) names.push_back(end - begin > 1 ? fmt::format("{}[{}]", name, i - begin) : name);
+    }
+  }
+  return names;
 }
 
 std::unique_ptr<DmcEnv> make_env(const std::string& task_name, const EnvOptions& options) {

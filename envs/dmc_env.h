@@ -6,6 +6,7 @@
 
 #include "envs/env.h"
 #include "envs/osmesa_renderer.h"
+#include "envs/physics_replay.h"
 #include "envs/physics.h"
 #include "envs/task.h"
 
@@ -19,15 +20,18 @@ struct EnvOptions {
   std::string camera;      // empty: the task's camera
 };
 
-class DmcEnv : public Env {
+class DmcEnv : public Env, public PhysicsReplay {
  public:
   DmcEnv(std::unique_ptr<Task> task, const EnvOptions& options);
 
   const EnvSpec& spec() const override { return spec_; }
   TimeStep reset(std::uint32_t seed) override;
+  void seed(std::uint32_t seed) override { random_.seed(seed); }
   TimeStep reset() override;
   TimeStep step(const std::vector<double>& action, bool render = true) override;
   std::vector<std::uint8_t> render() override;
+  std::string generator_state() const override { return random_.serialize(); }
+  void set_generator_state(const std::string& state) override { random_.deserialize(state); }
 
   Physics& physics() { return physics_; }
   const Task& task() const { return *task_; }
@@ -36,14 +40,14 @@ class DmcEnv : public Env {
 
   // Renders the current physics into out (3 x H x W). Works in state mode too (a renderer is then
   // created on first use), so the `render` command and pixel probes can use any env.
-  void render_into(std::uint8_t* chw_out);
+  void render_into(std::uint8_t* chw_out) override;
 
-  // The physics-only path of the pseudo-action probe: restore a TimeStep::physics vector, then
-  // apply one control step's action with the task's own sequence (apply_action, n_sub_steps
-  // physics steps), with no reward, observation or episode bookkeeping. Stepping the env itself
-  // (step()) afterwards needs a reset() first.
-  void restore_physics(const std::vector<double>& flat);
-  void step_physics(const std::vector<double>& action);
+  // ---- PhysicsReplay: stepping the env itself (step()) afterwards needs a reset() first ----
+  void restore_physics(const std::vector<double>& flat) override;
+  void step_physics(const std::vector<double>& action) override;
+  double physics_reward() const override { return task_->reward(physics_); }
+  void physics_state(std::vector<double>& out) const override { physics_.flat_state(out); }
+  std::vector<std::string> coordinate_names() const override;
 
  private:
   void observe(TimeStep& time_step, bool render);

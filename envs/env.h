@@ -60,11 +60,18 @@ class Env {
   virtual ~Env() = default;
   virtual const EnvSpec& spec() const = 0;
   virtual TimeStep reset(std::uint32_t seed) = 0;
+  // Reseeds the generator without starting an episode (reset(seed) is seed(seed) then reset()).
+  virtual void seed(std::uint32_t seed) = 0;
   virtual TimeStep reset() = 0;
   // render=false skips the (expensive) frame; the TimeStep then has empty pixels.
   virtual TimeStep step(const std::vector<double>& action, bool render = true) = 0;
   // Renders the current state (pixel mode); used when a skipped render is needed after all.
   virtual std::vector<std::uint8_t> render() = 0;
+
+  // The episode-start generator as text, and back: a checkpoint inside an episode keeps the state
+  // from before the episode's reset and replays the episode's actions (core/trainer/checkpoint.h).
+  virtual std::string generator_state() const = 0;
+  virtual void set_generator_state(const std::string& state) = 0;
 };
 
 }  // namespace skipframe

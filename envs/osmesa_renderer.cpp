@@ -4,7 +4,7 @@
 
 #include <algorithm>
 
-#include "core/errors.h"
+#include "core/util/errors.h"
 #include "envs/mujoco_errors.h"
 
 namespace skipframe {

@@ -3,7 +3,7 @@
 // `render` and `bench env`.
 #include <vector>
 
-#include "core/random_state.h"
+#include "core/util/random_state.h"
 #include "envs/env.h"
 
 namespace skipframe {

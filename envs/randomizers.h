@@ -1,6 +1,6 @@
 #pragma once
 // dm_control's suite/utils/randomizers.py: random joint configurations for episode starts.
-#include "core/random_state.h"
+#include "core/util/random_state.h"
 #include "envs/physics.h"
 
 namespace skipframe {

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "core/random_state.h"
+#include "core/util/random_state.h"
 #include "envs/physics.h"
 
 namespace skipframe {

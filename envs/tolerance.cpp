@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/errors.h"
+#include "core/util/errors.h"
 
 namespace skipframe {
 

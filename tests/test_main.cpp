@@ -1,7 +1,7 @@
 // GoogleTest entry point shared by every test binary: the same process set-up as the program.
 #include <gtest/gtest.h>
 
-#include "core/malloc_tuning.h"
+#include "core/util/malloc_tuning.h"
 #include "envs/mujoco_errors.h"
 
 int main(int argc, char** argv) {

@@ -18,9 +18,9 @@
 
 #include <fmt/format.h>
 
-#include "core/atomic_file.h"
-#include "core/errors.h"
-#include "core/text_file.h"
+#include "core/util/atomic_file.h"
+#include "core/util/errors.h"
+#include "core/util/text_file.h"
 
 namespace skipframe {
 namespace fs = std::filesystem;

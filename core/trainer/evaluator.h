@@ -7,8 +7,8 @@
 #include <memory>
 #include <vector>
 
-#include "agents/agent.h"
-#include "core/video_writer.h"
+#include "agents/api/agent.h"
+#include "core/util/video_writer.h"
 #include "envs/action_repeat.h"
 #include "envs/dmc_env.h"
 

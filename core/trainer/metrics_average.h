@@ -4,8 +4,8 @@
 #include <map>
 #include <string>
 
-#include "agents/agent.h"
-#include "core/binary_file.h"
+#include "agents/api/agent.h"
+#include "core/util/state_archive.h"
 
 namespace skipframe {
 
@@ -27,29 +27,31 @@ class MetricsAverage {
   void clear() { sums_.clear(); }
 
   // Checkpoints: the sums as they are, so a resumed run's next train.csv row is the same.
-  void save(BinaryFileWriter& out) const {
-    out.write_value<std::uint32_t>(static_cast<std::uint32_t>(sums_.size()));
+  void save(StateArchiveWriter& out, const std::string& prefix) const {
+    std::vector<std::string> keys;
     for (const auto& [key, sum] : sums_) {
-      out.write_string(key);
-      out.write_value(sum.total);
-      out.write_value(sum.count);
+      out.put_double(prefix + key + ".total", sum.total);
+      out.put_int(prefix + key + ".count", sum.count);
+      keys.push_back(key);
     }
+    std::string joined;
+    for (const std::string& key : keys) joined += key + "\n";
+    out.put_string(prefix + "keys", joined);
   }
-  void load(BinaryFileReader& in) {
+  void load(const StateArchiveReader& in, const std::string& prefix) {
     sums_.clear();
-    const auto count = in.read_value<std::uint32_t>();
-    for (std::uint32_t i = 0; i < count && i < 4096; ++i) {
-      const std::string key = in.read_string(4096);
-      Sum& sum = sums_[key];
-      sum.total = in.read_value<double>();
-      sum.count = in.read_value<long>();
+    const std::string joined = in.get_string(prefix + "keys");
+    std::size_t start = 0;
+    for (std::size_t end; (end = joined.find('\n', start)) != std::string::npos; start = end + 1) {
+      const std::string key = joined.substr(start, end - start);
+      sums_[key] = Sum{in.get_double(prefix + key + ".total"), in.get_int(prefix + key + ".count")};
     }
   }
 
  private:
   struct Sum {
     double total = 0.0;
-    long count = 0;
+    std::int64_t count = 0;
   };
   std::map<std::string, Sum> sums_;
 };

@@ -13,18 +13,18 @@
 
 #include "buffers/observation_stacker.h"
 #include "buffers/replay_store.h"
-#include "core/atomic_file.h"
-#include "core/binary_file.h"
-#include "core/csv_log.h"
-#include "core/errors.h"
-#include "core/machine_description.h"
-#include "core/stop_signals.h"
-#include "core/text_file.h"
+#include "core/util/atomic_file.h"
+#include "core/util/csv_log.h"
+#include "core/util/errors.h"
+#include "core/util/machine_description.h"
+#include "core/util/stop_signals.h"
+#include "core/util/text_file.h"
 #include "core/trainer/checkpoint.h"
+#include "core/trainer/dmc_environments.h"
 #include "core/trainer/evaluator.h"
-#include "core/trainer/pseudo_action_probe.h"
-#include "core/version.h"
-#include "core/video_writer.h"
+#include "core/util/state_archive.h"
+#include "core/util/version.h"
+#include "core/util/video_writer.h"
 #include "envs/action_repeat.h"
 #include "envs/random_actions.h"
 
@@ -37,59 +37,19 @@ namespace {
 constexpr std::uint32_t kSeedActionStream = 1;
 constexpr std::uint64_t kSamplingStream = 2;
 
-constexpr char kStateTag[] = "skipframe trainer state";
-constexpr std::uint32_t kStateVersion = 1;
+constexpr char kStateTag[] = "skipframe trainer state 2";
 
 const std::vector<std::string> kEvalColumns = {"env_step", "episode_return_mean", "episode_return_std",
                                                "episode_return_min", "episode_return_max", "wall_s", "updates"};
 
-// train.csv: counters, then the means of the update metrics since the previous row (NaN when the
-// method has no such metric or no update happened), then buffer sizes and throughput.
+// train.csv: counters, then the means of the update metrics since the previous row (NaN when no
+// such update happened), then buffer sizes and throughput, then the hooks' columns.
 const std::vector<std::string> kTrainCounterColumns = {"env_step", "agent_step", "updates", "episodes",
                                                        "episode_return"};
-const std::vector<std::string> kTrainMetricColumns = {
-    "critic_loss",  "critic_target_q", "actor_loss",       "alpha_loss", "alpha",
-    "actor_entropy", "idm_loss",       "extra_critic_loss", "pseudo_action_distance"};
 const std::vector<std::string> kTrainTailColumns = {"d1_size", "d2_size", "env_steps_per_s", "wall_s"};
 
-// Then, on the rows of evaluation steps, the pseudo-action probe (run.probe_samples): the env
-// step it was taken at and each candidate's state and pixel errors (NaN where not measured).
-std::vector<std::string> probe_columns() {
-  std::vector<std::string> columns = {"probe_env_step"};
-  for (const char* error : {"state_error", "pixel_error"}) {
-    for (const std::string& candidate : probe_candidate_names()) {
-      columns.push_back(fmt::format("probe_{}_{}", candidate, error));
-    }
-  }
-  return columns;
-}
-
-std::vector<std::string> train_columns() {
-  std::vector<std::string> columns = kTrainCounterColumns;
-  columns.insert(columns.end(), kTrainMetricColumns.begin(), kTrainMetricColumns.end());
-  columns.insert(columns.end(), kTrainTailColumns.begin(), kTrainTailColumns.end());
-  const std::vector<std::string> probe = probe_columns();
-  columns.insert(columns.end(), probe.begin(), probe.end());
-  return columns;
-}
-
-// Mean L2 distance between a D2 batch's pseudo-actions and its window averages: how far the
-// relabeler's labels are from prior work's.
-double distance_to_window_average(const TransitionBatch& batch) {
-  double total = 0.0;
-  const int a = batch.action_dim;
-  for (int i = 0; i < batch.batch_size; ++i) {
-    const float w = batch.window_first_weights[i];
-    double squared = 0.0;
-    for (int j = 0; j < a; ++j) {
-      const double average =
-          w * batch.window_first_actions[i * a + j] + (1.0f - w) * batch.window_second_actions[i * a + j];
-      const double difference = batch.actions[i * a + j] - average;
-      squared += difference * difference;
-    }
-    total += std::sqrt(squared);
-  }
-  return batch.batch_size > 0 ? total / batch.batch_size : 0.0;
+void append_unique(std::vector<std::string>& out, const std::string& name) {
+  if (std::find(out.begin(), out.end(), name) == out.end()) out.push_back(name);
 }
 
 std::string format_duration(double seconds) {
@@ -110,21 +70,6 @@ void engine_from_text(std::mt19937_64& engine, const std::string& text, const st
   std::istringstream in(text);
   in >> engine;
   if (in.fail()) usage_error("{} is corrupt: the sampler's generator state does not parse", file);
-}
-
-template <typename T>
-void write_vector(BinaryFileWriter& out, const std::vector<T>& values) {
-  out.write_value<std::uint64_t>(values.size());
-  if (!values.empty()) out.write(values.data(), values.size() * sizeof(T));
-}
-
-template <typename T>
-std::vector<T> read_vector(BinaryFileReader& in, std::uint64_t max_count) {
-  const auto count = in.read_value<std::uint64_t>();
-  if (count > max_count) usage_error("{} is corrupt: a list of {} values where at most {} fit", in.path().string(), count, max_count);
-  std::vector<T> values(count);
-  if (count > 0) in.read(values.data(), count * sizeof(T));
-  return values;
 }
 
 // The first key whose value differs between two configs, as "key = a there, b here".
@@ -172,26 +117,21 @@ void check_trainer_settings(const TrainerSettings& s, const EnvSpec& spec, bool 
   }
 }
 
-ReplayOptions trainer_replay_options(const TrainerSettings& s, const EnvSpec& spec, bool uses_skipped_frames) {
+ReplayOptions trainer_replay_options(const TrainerSettings& s, const EnvSpec& spec, const RelabelerNeeds& needs) {
   ReplayOptions replay = replay_options_for(spec, s.action_repeat);
   replay.frame_stack = s.frame_stack;
   replay.d1_capacity = s.d1_capacity;
   replay.d2_capacity = s.d2_capacity;
-  replay.store_skipped_frames = uses_skipped_frames || s.skipped_frames == "store";
-  replay.physics_state_dim = s.physics ? spec.physics_state_dim : 0;
+  replay.store_skipped_frames = needs.skipped_frames || needs.stored_labels || s.skipped_frames == "store";
+  // A relabeler that replays windows needs the physics states whatever buffer.physics says.
+  replay.physics_state_dim = s.physics || needs.physics_states ? spec.physics_state_dim : 0;
+  replay.stored_labels = needs.stored_labels;
   // Compression applies to pixel frames; state vectors are stored as they are.
   replay.compression = spec.observation_kind == ObservationKind::Pixels ? parse_frame_compression(s.compression)
                                                                          : FrameCompression::None;
   return replay;
 }
 
-EnvOptions env_options_for(const TrainerSettings& settings) {
-  EnvOptions options;
-  options.observation_kind = parse_observation_kind(settings.obs);
-  options.image_height = options.image_width = settings.render_size;
-  options.render_quality = parse_render_quality(settings.render_quality);
-  return options;
-}
 
 
 OffPolicyTrainer::OffPolicyTrainer(const TrainerSettings& settings, Agent& agent, Relabeler& relabeler,
@@ -205,12 +145,49 @@ OffPolicyTrainer::OffPolicyTrainer(const TrainerSettings& settings, Agent& agent
       sampler_(static_cast<std::uint64_t>(settings.seed) + kSamplingStream) {
   const TrainerSettings& s = settings_;
   if (s.video) video_encoder_ = std::make_unique<VideoEncoder>(find_video_encoder());
-  env_ = make_env(s.task, env_options_for(s));
-  eval_env_ = make_env(s.task, env_options_for(s));
+  environments_ = options_.environments ? *options_.environments : dmc_environments(s);
+  env_ = environments_.make_env();
+  eval_env_ = environments_.make_env();
   repeat_ = std::make_unique<ActionRepeat>(*env_, s.action_repeat);
-  uses_skipped_ = relabeler_.uses_skipped_frames();
-  store_ = std::make_unique<ReplayStore>(trainer_replay_options(s, env_->spec(), uses_skipped_));
+  needs_ = relabeler_.needs();
+  uses_skipped_ = needs_.skipped_frames;
+  store_ = std::make_unique<ReplayStore>(trainer_replay_options(s, env_->spec(), needs_));
   stacker_ = std::make_unique<ObservationStacker>(env_->spec(), s.frame_stack);
+  RelabelerResources resources;
+  resources.store = store_.get();
+  if (needs_.physics_states) {
+    relabeler_physics_ = environments_.make_physics_replay();
+    resources.physics = relabeler_physics_.get();
+  }
+  relabeler_.attach(resources);
+
+  // train.csv's columns: the counters, every declared metric, the tail, the hooks'.
+  const std::vector<std::string> update_metrics = agent_.metric_names();
+  const std::vector<std::string> critic_metrics = agent_.critic_metric_names();
+  const std::vector<std::string> relabeler_metrics = relabeler_.metric_names();
+  update_metrics_.insert(update_metrics.begin(), update_metrics.end());
+  critic_metrics_.insert(critic_metrics.begin(), critic_metrics.end());
+  relabeler_metrics_.insert(relabeler_metrics.begin(), relabeler_metrics.end());
+  train_columns_ = kTrainCounterColumns;
+  std::vector<std::string> metric_columns;
+  for (const std::string& name : update_metrics) append_unique(metric_columns, name);
+  for (const std::string& name : critic_metrics) append_unique(metric_columns, "extra_" + name);
+  for (const std::string& name : relabeler_metrics) append_unique(metric_columns, name);
+  metric_columns_ = metric_columns;
+  train_columns_.insert(train_columns_.end(), metric_columns.begin(), metric_columns.end());
+  train_columns_.insert(train_columns_.end(), kTrainTailColumns.begin(), kTrainTailColumns.end());
+  for (const auto& hook : options_.hooks) {
+    for (const std::string& column : hook->columns()) hook_columns_.push_back(column);
+  }
+  train_columns_.insert(train_columns_.end(), hook_columns_.begin(), hook_columns_.end());
+  for (std::size_t i = 0; i < train_columns_.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (train_columns_[i] == train_columns_[j]) {
+        throw std::logic_error(fmt::format("train.csv would have two '{}' columns (an agent, relabeler or hook declares "
+                                           "a name another one has)", train_columns_[i]));
+      }
+    }
+  }
 }
 
 OffPolicyTrainer::~OffPolicyTrainer() = default;
@@ -227,7 +204,7 @@ TrainingSummary OffPolicyTrainer::summary() const {
 }
 
 void OffPolicyTrainer::start_episode() {
-  episode_start_random_ = env_->random().serialize();
+  episode_start_random_ = env_->generator_state();
   episode_actions_.clear();
   const TimeStep first = repeat_->reset();
   env_state_ = first.state;
@@ -239,13 +216,13 @@ void OffPolicyTrainer::start_episode() {
 void OffPolicyTrainer::start_fresh() {
   const TrainerSettings& s = settings_;
   eval_log_ = std::make_unique<CsvLog>(run_dir_ / "eval.csv", kEvalColumns);
-  train_log_ = std::make_unique<CsvLog>(run_dir_ / "train.csv", train_columns());
+  train_log_ = std::make_unique<CsvLog>(run_dir_ / "train.csv", train_columns_);
   timing_log_ = std::make_unique<CsvLog>(run_dir_ / "timing.csv", PhaseTimes::columns());
   counters_ = Counters{};
   counters_.best_eval_return = -std::numeric_limits<double>::infinity();
   counters_.next_log = s.log_every;
   counters_.next_checkpoint = s.checkpoint_every > 0 ? s.checkpoint_every : std::numeric_limits<std::int64_t>::max();
-  env_->random().seed(static_cast<std::uint32_t>(s.seed));  // reset(seed) is seed() + reset()
+  env_->seed(static_cast<std::uint32_t>(s.seed));  // reset(seed) is seed() + reset()
   start_episode();
   run_evaluation();
   counters_.next_eval = s.eval_every;
@@ -276,12 +253,16 @@ void OffPolicyTrainer::agent_step() {
     const ScopedPhaseTime time(phase_times_, TrainPhase::Store);
     store_->add_agent_step(step);
   }
+  if (needs_.stored_labels) {
+    const ScopedPhaseTime time(phase_times_, TrainPhase::Label);
+    relabeler_.on_windows_closed();
+  }
   counters_.env_steps += static_cast<std::int64_t>(step.frames.size());
   ++counters_.agent_steps;
   counters_.episode_return += step.reward;
   if (!step.last) stacker_->push(step.final_frame());
 
-  if (counters_.agent_steps == s.seed_agent_steps && relabeler_.needs_inverse_dynamics()) pretrain_inverse_dynamics();
+  if (counters_.agent_steps == s.seed_agent_steps && needs_.inverse_dynamics) pretrain_inverse_dynamics();
   if (counters_.agent_steps > s.seed_agent_steps) update();
 
   if (step.last) {
@@ -296,18 +277,39 @@ void OffPolicyTrainer::update() {
   const TrainerSettings& s = settings_;
   const ScopedPhaseTime time(phase_times_, TrainPhase::Update);
   store_->sample_d1(s.batch_size, sampler_, d1_batch_);
-  metrics_.add(agent_.update(d1_batch_, counters_.agent_steps));
+  add_metrics(agent_.update(d1_batch_, counters_.agent_steps), false);
   ++counters_.updates;
+  // The relabeler's model steps beyond the one inside update() (agent.idm_updates), each on a
+  // fresh D1 batch.
+  for (int i = 0; i < relabeler_.extra_fits_per_update(); ++i) {
+    store_->sample_d1(s.batch_size, sampler_, extra_batch_);
+    add_metrics(relabeler_.fit(extra_batch_), false);
+  }
   for (int m = 0; m < s.extra_updates; ++m) {
     if (uses_skipped_) {
       store_->sample_d2(s.batch_size, sampler_, d2_batch_);
-      metrics_.add(relabeler_.update_critic_on_skipped(d2_batch_, agent_), "extra_");
-      metrics_.add("pseudo_action_distance", distance_to_window_average(d2_batch_));
+      add_metrics(relabeler_.update_critic_on_skipped(d2_batch_), true);
     } else {
       store_->sample_d1(s.batch_size, sampler_, extra_batch_);
-      metrics_.add(agent_.update_critic(extra_batch_), "extra_");
+      add_metrics(agent_.update_critic(extra_batch_), true);
     }
     ++counters_.updates;
+  }
+}
+
+void OffPolicyTrainer::add_metrics(const Metrics& metrics, bool critic_only) {
+  for (const auto& [key, value] : metrics) {
+    std::string column;
+    if (relabeler_metrics_.count(key) > 0) column = key;
+    else if (critic_only && critic_metrics_.count(key) > 0) column = "extra_" + key;
+    else if (!critic_only && update_metrics_.count(key) > 0) column = key;
+    if (column.empty()) {
+      throw std::logic_error(fmt::format("metric '{}' from {} is not declared by the agent (metric_names{}) or the "
+                                         "relabeler '{}' (metric_names): train.csv would drop it",
+                                         key, critic_only ? "a critic-only update" : "an update",
+                                         critic_only ? ", critic_metric_names" : "", relabeler_.name()));
+    }
+    metrics_.add(column, value);
   }
 }
 
@@ -338,7 +340,7 @@ void OffPolicyTrainer::pretrain_inverse_dynamics() {
       return;
     }
     store_->sample_d1(settings_.batch_size, sampler_, d1_batch_);
-    metrics_.add(relabeler_.fit(d1_batch_, agent_));
+    add_metrics(relabeler_.fit(d1_batch_), false);
   }
 }
 
@@ -347,19 +349,18 @@ void OffPolicyTrainer::write_train_row() {
   std::vector<double> row = {static_cast<double>(c.env_steps), static_cast<double>(c.agent_steps),
                              static_cast<double>(c.updates), static_cast<double>(c.episodes),
                              c.episodes_since_log > 0 ? c.returns_since_log / c.episodes_since_log : std::nan("")};
-  for (const std::string& column : kTrainMetricColumns) row.push_back(metrics_.mean(column));
+  for (const std::string& column : metric_columns_) row.push_back(metrics_.mean(column));
   const double seconds = since_log_.seconds();
   row.push_back(static_cast<double>(store_->d1_size()));
   row.push_back(static_cast<double>(store_->has_d2() ? store_->d2_size() : 0));
   row.push_back(seconds > 0 ? (c.env_steps - c.env_steps_at_log) / seconds : 0.0);
   row.push_back(wall_seconds());
-  const std::size_t probe_values = probe_columns().size();
-  if (probe_row_.size() == probe_values) {
-    row.insert(row.end(), probe_row_.begin(), probe_row_.end());
+  if (hook_row_.size() == hook_columns_.size()) {
+    row.insert(row.end(), hook_row_.begin(), hook_row_.end());
   } else {
-    row.insert(row.end(), probe_values, std::nan(""));
+    row.insert(row.end(), hook_columns_.size(), std::nan(""));
   }
-  probe_row_.clear();
+  hook_row_.clear();
   train_log_->write(row);
   c.train_rows = train_log_->rows();
   timing_log_->write(phase_times_.row(static_cast<double>(c.env_steps), seconds));
@@ -371,31 +372,23 @@ void OffPolicyTrainer::write_train_row() {
   since_log_.restart();
 }
 
-void OffPolicyTrainer::run_probe() {
-  const TrainerSettings& s = settings_;
-  if (s.probe_samples < 1 || !probe_unavailable_reason(*store_).empty()) return;
+void OffPolicyTrainer::run_hooks() {
+  if (options_.hooks.empty()) return;
   const ScopedPhaseTime time(phase_times_, TrainPhase::Probe);
-  if (!probe_env_) probe_env_ = make_env(s.task, env_options_for(s));
-  ProbeOptions options;
-  options.samples = s.probe_samples;
-  options.pixel_samples = s.probe_pixel_samples;
-  options.include_best = s.probe_best;
-  options.scale = parse_probe_scale(s.probe_scale, "run.probe_scale");
-  // Its own stream, so training never sees the probe's draws (in_training_probe_seed).
-  options.seed = in_training_probe_seed(s.seed, counters_.env_steps);
-  const ProbeResult result = probe_pseudo_actions(*store_, *probe_env_, agent_, options);
-  probe_row_ = {static_cast<double>(counters_.env_steps)};
-  for (const bool pixel : {false, true}) {
-    for (const std::string& candidate : probe_candidate_names()) {
-      const auto found = result.candidates.find(candidate);
-      double value = std::nan("");
-      if (found != result.candidates.end()) {
-        if (!pixel) value = found->second.state_error;
-        else if (found->second.pixel_error) value = *found->second.pixel_error;
-      }
-      probe_row_.push_back(value);
+  const TrainerView view{settings_, *store_, agent_, relabeler_, counters_.env_steps};
+  hook_row_.clear();
+  bool any = false;
+  for (const auto& hook : options_.hooks) {
+    std::vector<double> values = hook->on_evaluation(view);
+    const std::size_t expected = hook->columns().size();
+    if (!values.empty() && values.size() != expected) {
+      throw std::logic_error(fmt::format("a trainer hook returned {} values for its {} columns", values.size(), expected));
     }
+    any = any || !values.empty();
+    if (values.empty()) values.assign(expected, std::nan(""));
+    hook_row_.insert(hook_row_.end(), values.begin(), values.end());
   }
+  if (!any) hook_row_.clear();
 }
 
 void OffPolicyTrainer::run_evaluation() {
@@ -455,22 +448,38 @@ void OffPolicyTrainer::save_checkpoint() {
     agent_.save((dir / "agent.pt").string());
     store_->save(dir / "replay.bin");
     write_file_atomically(dir / "config.toml", options_.config_text);
-    BinaryFileWriter out(dir / "trainer.bin");
-    out.write_string(kStateTag);
-    out.write_value(kStateVersion);
-    out.write_value(c);
-    out.write_string(seed_actions_.serialize());
-    out.write_string(engine_text(sampler_));
-    metrics_.save(out);
-    out.write_string(episode_start_random_);
-    out.write_string(env_->random().serialize());
-    out.write_value<std::uint64_t>(episode_actions_.size());
-    for (const std::vector<double>& action : episode_actions_) write_vector(out, action);
-    write_vector(out, env_state_);
+    StateArchiveWriter out;
+    out.put_string("format", kStateTag);
+    out.put_int("counters.env_steps", c.env_steps);
+    out.put_int("counters.agent_steps", c.agent_steps);
+    out.put_int("counters.updates", c.updates);
+    out.put_int("counters.episodes", c.episodes);
+    out.put_int("counters.next_eval", c.next_eval);
+    out.put_int("counters.next_log", c.next_log);
+    out.put_int("counters.next_checkpoint", c.next_checkpoint);
+    out.put_int("counters.last_eval_step", c.last_eval_step);
+    out.put_int("counters.env_steps_at_log", c.env_steps_at_log);
+    out.put_int("counters.episodes_since_log", c.episodes_since_log);
+    out.put_double("counters.episode_return", c.episode_return);
+    out.put_double("counters.returns_since_log", c.returns_since_log);
+    out.put_double("counters.final_eval_return", c.final_eval_return);
+    out.put_double("counters.best_eval_return", c.best_eval_return);
+    out.put_double("counters.wall_before", c.wall_before);
+    out.put_int("counters.eval_rows", static_cast<std::int64_t>(c.eval_rows));
+    out.put_int("counters.train_rows", static_cast<std::int64_t>(c.train_rows));
+    out.put_string("seed_actions", seed_actions_.serialize());
+    out.put_string("sampler", engine_text(sampler_));
+    metrics_.save(out, "metrics.");
+    out.put_string("episode.start_generator", episode_start_random_);
+    out.put_string("episode.generator", env_->generator_state());
+    out.put_int("episode.actions", static_cast<std::int64_t>(episode_actions_.size()));
+    for (std::size_t i = 0; i < episode_actions_.size(); ++i) out.put_doubles(fmt::format("episode.action.{}", i), episode_actions_[i]);
+    out.put_doubles("episode.env_state", env_state_);
     const Observation& observation = stacker_->observation();
-    write_vector(out, observation.pixels);
-    write_vector(out, observation.states);
-    out.commit();
+    out.put_bytes("episode.observation.pixels", observation.pixels);
+    out.put_floats("episode.observation.states", observation.states);
+    relabeler_.save_state(out);
+    out.write(dir / "trainer.bin");
   };
   nlohmann::json info;
   info["env_step"] = c.env_steps;
@@ -517,38 +526,65 @@ void OffPolicyTrainer::restore() {
   std::vector<double> env_state;
   std::vector<std::uint8_t> pixels;
   std::vector<float> states;
+  const StateArchiveReader in(dir / "trainer.bin");
   {
-    BinaryFileReader in(dir / "trainer.bin");
     const std::string file = (dir / "trainer.bin").string();
-    if (in.read_string(64) != kStateTag) usage_error("{} is not a skipframe trainer state", file);
-    const auto version = in.read_value<std::uint32_t>();
-    if (version != kStateVersion) usage_error("{} is trainer state format {}; this build reads {}", file, version, kStateVersion);
-    c = in.read_value<Counters>();
-    seed_actions_text = in.read_string();
-    sampler_text = in.read_string();
-    metrics_.load(in);
-    episode_start = in.read_string();
-    env_random = in.read_string();
-    const auto count = in.read_value<std::uint64_t>();
-    if (count > static_cast<std::uint64_t>(env_->spec().episode_steps)) usage_error("{} is corrupt: episode actions", file);
-    for (std::uint64_t i = 0; i < count; ++i) actions.push_back(read_vector<double>(in, env_->spec().action_dim));
-    env_state = read_vector<double>(in, 1 << 20);
-    pixels = read_vector<std::uint8_t>(in, 1ull << 32);
-    states = read_vector<float>(in, 1 << 24);
+    if (!in.contains("format") || in.get_string("format") != kStateTag) {
+      usage_error("{} is not a skipframe trainer state of this format (an older build wrote it: finish the run with "
+                  "that build, or start it again)",
+                  file);
+    }
+    c.env_steps = in.get_int("counters.env_steps");
+    c.agent_steps = in.get_int("counters.agent_steps");
+    c.updates = in.get_int("counters.updates");
+    c.episodes = in.get_int("counters.episodes");
+    c.next_eval = in.get_int("counters.next_eval");
+    c.next_log = in.get_int("counters.next_log");
+    c.next_checkpoint = in.get_int("counters.next_checkpoint");
+    c.last_eval_step = in.get_int("counters.last_eval_step");
+    c.env_steps_at_log = in.get_int("counters.env_steps_at_log");
+    c.episodes_since_log = in.get_int("counters.episodes_since_log");
+    c.episode_return = in.get_double("counters.episode_return");
+    c.returns_since_log = in.get_double("counters.returns_since_log");
+    c.final_eval_return = in.get_double("counters.final_eval_return");
+    c.best_eval_return = in.get_double("counters.best_eval_return");
+    c.wall_before = in.get_double("counters.wall_before");
+    const std::int64_t eval_rows = in.get_int("counters.eval_rows"), train_rows = in.get_int("counters.train_rows");
+    if (c.env_steps < 0 || c.env_steps > s.env_steps || c.agent_steps < 0 || eval_rows < 0 || train_rows < 0) {
+      usage_error("{} is corrupt: its counters (env step {}, agent step {}) are outside this run's budget of {}", file,
+                  c.env_steps, c.agent_steps, s.env_steps);
+    }
+    c.eval_rows = static_cast<std::uint64_t>(eval_rows);
+    c.train_rows = static_cast<std::uint64_t>(train_rows);
+    seed_actions_text = in.get_string("seed_actions");
+    sampler_text = in.get_string("sampler");
+    metrics_.load(in, "metrics.");
+    episode_start = in.get_string("episode.start_generator");
+    env_random = in.get_string("episode.generator");
+    const std::int64_t count = in.get_int("episode.actions");
+    if (count < 0 || count > env_->spec().episode_steps) usage_error("{} is corrupt: episode actions", file);
+    for (std::int64_t i = 0; i < count; ++i) {
+      actions.push_back(in.get_doubles(fmt::format("episode.action.{}", i)));
+      if (static_cast<int>(actions.back().size()) != env_->spec().action_dim) usage_error("{} is corrupt: an episode action", file);
+    }
+    env_state = in.get_doubles("episode.env_state");
+    pixels = in.get_bytes("episode.observation.pixels");
+    states = in.get_floats("episode.observation.states");
     seed_actions_.deserialize(seed_actions_text);
     engine_from_text(sampler_, sampler_text, file);
   }
   agent_.load((dir / "agent.pt").string());
   store_->load(dir / "replay.bin");
+  relabeler_.load_state(in);
 
   // The open episode: reset from the generator state before its reset, replay its actions on the
   // physics (no rendering), and check that this reaches the saved state exactly.
-  env_->random().deserialize(episode_start);
+  env_->set_generator_state(episode_start);
   TimeStep last = repeat_->reset();
   for (const std::vector<double>& action : actions) {
     for (int k = 0; k < s.action_repeat && !last.last(); ++k) last = env_->step(action, false);
   }
-  if (last.state != env_state || env_->random().serialize() != env_random) {
+  if (last.state != env_state || env_->generator_state() != env_random) {
     usage_error("cannot resume {}: replaying the open episode's {} actions did not reach the checkpoint's env state "
                 "(was the checkpoint written by another build or machine?)",
                 run_dir_.string(), actions.size());
@@ -599,7 +635,7 @@ void OffPolicyTrainer::restore() {
     }
   }
   eval_log_ = std::make_unique<CsvLog>(run_dir_ / "eval.csv", kEvalColumns, true, c.eval_rows);
-  train_log_ = std::make_unique<CsvLog>(run_dir_ / "train.csv", train_columns(), true, c.train_rows);
+  train_log_ = std::make_unique<CsvLog>(run_dir_ / "train.csv", train_columns_, true, c.train_rows);
   // A run begun before timing.csv existed starts one here; otherwise its rows up to the checkpoint stay.
   const std::filesystem::path timing = run_dir_ / "timing.csv";
   timing_log_ = std::filesystem::exists(timing)
@@ -623,7 +659,7 @@ void OffPolicyTrainer::write_summary() {
   json["wall_s"] = result.wall_s;  // summed over the processes that trained it (resumes included)
   json["threads"] = settings_.threads;
   // Where it finished: `sweep` scales its estimates by the wall time of runs finished on the
-  // machine it runs on (experiments/cost_calibration.h).
+  // machine it runs on (experiments/sweep/cost_calibration.h).
   json["machine"] = describe_machine();
   json["task"] = settings_.task;
   json["method"] = settings_.method;
@@ -646,8 +682,8 @@ TrainingSummary OffPolicyTrainer::run() {
     if (pretraining_stopped_) return stop_early();
     // The last step always evaluates; its probe goes into the train.csv row of the same step.
     const bool evaluate_now = c.env_steps >= c.next_eval || c.env_steps >= s.env_steps;
-    if (evaluate_now) run_probe();
-    if (c.env_steps >= c.next_log || !probe_row_.empty()) {
+    if (evaluate_now) run_hooks();
+    if (c.env_steps >= c.next_log || !hook_row_.empty()) {
       write_train_row();
       while (c.next_log <= c.env_steps) c.next_log += s.log_every;
     }

@@ -1,6 +1,6 @@
 #pragma once
 // OffPolicyTrainer: the loop every method shares. It knows the Env, ActionRepeat, ReplayStore,
-// Agent and Relabeler interfaces and never a concrete agent.
+// Agent, Relabeler and TrainerHook interfaces and never a concrete agent, relabeler or env.
 //
 // Per agent step: act (uniformly at random during the seed steps, then the agent's sampled
 // action), repeat it K times, store every env step, and once the seed steps are over run one full
@@ -18,27 +18,34 @@
 // no rendering) and checks that it reached the saved state bit for bit. docs/architecture.md,
 // "Checkpoints and resume", has the format.
 //
-// Beside train.csv, timing.csv splits the wall time of each of its intervals into the loop's
-// phases (core/trainer/phase_times.h).
+// train.csv's columns are the loop's counters, every metric the agent and the relabeler declare
+// (Agent::metric_names, "extra_" + Agent::critic_metric_names for the critic-only updates,
+// Relabeler::metric_names), the buffer sizes and throughput, then each hook's columns (the
+// pseudo-action probe's, core/trainer/probe_hook.h). Beside it, timing.csv splits the wall time of
+// each of its intervals into the loop's phases (core/trainer/phase_times.h).
 #include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
-#include "agents/agent.h"
-#include "agents/relabeler.h"
+#include "agents/api/agent.h"
+#include "agents/api/relabeler.h"
 #include "buffers/replay_options.h"
 #include "buffers/transition_batch.h"
-#include "core/progress_rate.h"
-#include "core/random_state.h"
-#include "core/stopwatch.h"
 #include "core/trainer/metrics_average.h"
 #include "core/trainer/phase_times.h"
+#include "core/trainer/trainer_hook.h"
 #include "core/trainer/trainer_settings.h"
-#include "envs/dmc_env.h"
+#include "core/util/progress_rate.h"
+#include "core/util/random_state.h"
+#include "core/util/stopwatch.h"
+#include "envs/env.h"
+#include "envs/physics_replay.h"
 
 namespace skipframe {
 
@@ -57,7 +64,7 @@ struct TrainingSummary {
   std::int64_t agent_steps = 0;
   std::int64_t updates = 0;  // full updates + extra critic updates
   double wall_s = 0.0;       // summed over the processes that trained it (a resume adds on)
-  // The signal that stopped the run before its budget (core/stop_signals.h), 0 when it finished.
+  // The signal that stopped the run before its budget (core/util/stop_signals.h), 0 when it finished.
   // The run then wrote a checkpoint at the agent step it had reached, unless the signal came
   // during the IDM pre-training, whose steps are not checkpointed: then the last checkpoint stands.
   int stopped_by_signal = 0;
@@ -71,11 +78,17 @@ TrainerSettings resolve_trainer_settings(TrainerSettings settings, const EnvSpec
 // Checks that resolved settings can run (UsageError naming the key and what it allows).
 void check_trainer_settings(const TrainerSettings& settings, const EnvSpec& spec, bool uses_skipped_frames);
 
-EnvOptions env_options_for(const TrainerSettings& settings);
+// The envs a run trains, evaluates and replays windows on: each call makes a fresh instance of
+// the run's task with the run's render settings (core/trainer/dmc_environments.h has the
+// registry's tasks').
+struct TrainerEnvironments {
+  std::function<std::unique_ptr<Env>()> make_env;
+  std::function<std::unique_ptr<PhysicsReplay>()> make_physics_replay;
+};
 
 // The replay store a run with these settings trains from (also what loads its checkpoint's
 // replay.bin).
-ReplayOptions trainer_replay_options(const TrainerSettings& settings, const EnvSpec& spec, bool uses_skipped_frames);
+ReplayOptions trainer_replay_options(const TrainerSettings& settings, const EnvSpec& spec, const RelabelerNeeds& needs);
 
 struct TrainerOptions {
   bool resume = false;      // continue from RUN/checkpoint (which must exist) instead of starting
@@ -85,6 +98,10 @@ struct TrainerOptions {
   // written before a setting existed resumes. resume_run passes prepare_run; unset, the file is
   // compared as it is.
   std::function<Config(const Config&)> resolve_saved_config;
+  // Unset: dmc_environments(settings).
+  std::optional<TrainerEnvironments> environments;
+  // Per-evaluation diagnostics (the pseudo-action probe, ...), each with its train.csv columns.
+  std::vector<std::shared_ptr<TrainerHook>> hooks;
 };
 
 class OffPolicyTrainer {
@@ -119,12 +136,14 @@ class OffPolicyTrainer {
   void restore();
   void agent_step();
   void update();
+  // Adds an update's metrics to the running means, refusing a name no agent or relabeler declared.
+  void add_metrics(const Metrics& metrics, bool critic_only);
   void pretrain_inverse_dynamics();
   TrainingSummary stop_early();  // after a stop signal: checkpoint (when it can) and the summary so far
   void start_episode();  // resets the env from its generator and starts the episode everywhere
   void write_train_row();
   void run_evaluation();
-  void run_probe();  // the pseudo-action probe into probe_row_, when the store allows one
+  void run_hooks();  // every hook's values for this evaluation step into hook_row_
   void print_progress();
   void write_summary();
   double wall_seconds() const { return counters_.wall_before + wall_.seconds(); }
@@ -136,9 +155,12 @@ class OffPolicyTrainer {
   std::filesystem::path run_dir_;
   TrainerOptions options_;
 
-  std::unique_ptr<DmcEnv> env_, eval_env_, probe_env_;
+  TrainerEnvironments environments_;
+  std::unique_ptr<Env> env_, eval_env_;
+  std::unique_ptr<PhysicsReplay> relabeler_physics_;  // the relabeler's (needs().physics_states)
   std::unique_ptr<ActionRepeat> repeat_;
   bool uses_skipped_ = false;
+  RelabelerNeeds needs_;
   std::unique_ptr<ReplayStore> store_;
   std::unique_ptr<CsvLog> eval_log_, train_log_;
   std::unique_ptr<CsvLog> timing_log_;  // timing.csv: phase_times_, one row per train.csv row
@@ -157,7 +179,9 @@ class OffPolicyTrainer {
   std::vector<double> env_state_;  // the last TimeStep's state vector (checked after a replay)
   std::int64_t checkpointed_env_steps_ = -1;
   bool pretraining_stopped_ = false;  // a stop signal came during the IDM pre-training
-  std::vector<double> probe_row_;  // the probe's train.csv values until that row is written
+  std::vector<double> hook_row_;  // the hooks' train.csv values until that row is written
+  std::vector<std::string> train_columns_, metric_columns_, hook_columns_;
+  std::set<std::string> update_metrics_, critic_metrics_, relabeler_metrics_;
 
   TransitionBatch d1_batch_, d2_batch_, extra_batch_;
   Stopwatch wall_, since_progress_, since_log_;

@@ -5,8 +5,9 @@
 namespace skipframe {
 namespace {
 
-constexpr const char* kPhaseNames[PhaseTimes::kPhases] = {"act",   "env",  "store",     "update",
-                                                          "idm_pretrain", "probe", "eval", "checkpoint"};
+constexpr const char* kPhaseNames[] = {"act", "env", "store", "label", "update", "idm_pretrain", "probe", "eval",
+                                       "checkpoint"};
+static_assert(sizeof(kPhaseNames) / sizeof(kPhaseNames[0]) == PhaseTimes::kPhases, "one name per TrainPhase");
 
 }  // namespace
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "core/stopwatch.h"
+#include "core/util/stopwatch.h"
 
 namespace skipframe {
 
@@ -16,6 +16,7 @@ enum class TrainPhase : std::size_t {
   Act,          // the policy's action (none during the seed steps)
   Env,          // K physics steps and the renders the method needs
   Store,        // adding the agent step's frames to the replay store (compression included)
+  Label,        // labels computed when their windows close (the oracle relabeler)
   Update,       // sampling and the full update plus the M critic-only updates
   IdmPretrain,  // the IDM's pre-training at the end of the seed steps
   Probe,        // the pseudo-action probe

@@ -1,17 +1,19 @@
 #include "core/trainer/pseudo_action_probe.h"
 
 #include <fmt/format.h>
-#include <mujoco/mujoco.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <memory>
 #include <random>
 #include <utility>
 
-#include "agents/inverse_dynamics_agent.h"
+#include "agents/api/relabeler_registry.h"
 #include "buffers/uniform_index.h"
-#include "core/errors.h"
+#include "buffers/window_average.h"
+#include "core/util/errors.h"
+#include "envs/constant_action_search.h"
 
 namespace skipframe {
 namespace {
@@ -20,7 +22,7 @@ namespace {
 // this floor, rather than dividing by zero.
 constexpr double kMinimumScale = 1e-6;
 
-// One candidate's K actions for one sample.
+// One candidate's actions for one sample, one per control step.
 using ActionSequence = std::vector<std::vector<double>>;
 
 std::vector<double> row_of(const std::vector<float>& values, int row, int width) {
@@ -30,28 +32,6 @@ std::vector<double> row_of(const std::vector<float>& values, int row, int width)
 
 ActionSequence held(const std::vector<double>& action, int k) { return ActionSequence(k, action); }
 
-// Names of the compared coordinates, qpos then qvel: "qpos <joint>", with "[i]" for the i-th of a
-// joint's several coordinates (a free joint's 7 positions and 6 velocities).
-std::vector<std::string> coordinate_names(const mjModel& model) {
-  std::vector<std::string> names;
-  names.reserve(static_cast<std::size_t>(model.nq + model.nv));
-  for (const bool velocity : {false, true}) {
-    const int total = velocity ? model.nv : model.nq;
-    for (int j = 0; j < model.njnt; ++j) {
-      const int begin = velocity ? model.jnt_dofadr[j] : model.jnt_qposadr[j];
-      int end = total;
-      for (int other = 0; other < model.njnt; ++other) {
-        const int address = velocity ? model.jnt_dofadr[other] : model.jnt_qposadr[other];
-        if (address > begin) end = std::min(end, address);
-      }
-      const char* joint = mj_id2name(&model, mjOBJ_JOINT, j);
-      const std::string name = fmt::format("{} {}", velocity ? "qvel" : "qpos", joint ? joint : fmt::format("joint{}", j));
-      for (int i = begin; i < end; ++i) names.push_back(end - begin > 1 ? fmt::format("{}[{}]", name, i - begin) : name);
-    }
-  }
-  return names;
-}
-
 double median_of(std::vector<double> values) {
   const std::size_t middle = values.size() / 2;
   std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(middle), values.end());
@@ -60,54 +40,271 @@ double median_of(std::vector<double> values) {
   return 0.5 * (upper + *std::max_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(middle)));
 }
 
-// Golden-section steps per coordinate and sweeps over the coordinates: the bracket shrinks to
-// 0.618^20 (1e-4) of the action range per coordinate.
-constexpr int kSearchSteps = 20;
-constexpr int kSearchSweeps = 2;
+// A relabeler probed under its probe name, bound to the run's agent and attached to the store.
+struct LabelSource {
+  std::string name;
+  std::unique_ptr<Relabeler> relabeler;
+};
 
-// The constant action with the lowest `cost`, searched from `start` one coordinate at a time
-// (golden section within the bounds); a point replaces the best only when it is better, so the
-// result is never worse than `start`. A local search, not a proof of optimality.
-template <typename Cost>
-std::vector<double> best_constant_action(const std::vector<double>& start, const std::vector<double>& low,
-                                         const std::vector<double>& high, const Cost& cost) {
-  constexpr double kInverseGolden = 0.6180339887498949;
-  std::vector<double> best = start;
-  double best_cost = cost(best);
-  std::vector<double> trial = best;
-  const auto cost_at = [&](std::size_t d, double value) {
-    trial = best;
-    trial[d] = value;
-    const double c = cost(trial);
-    if (c < best_cost) {
-      best_cost = c;
-      best = trial;
+// Every registered relabeler that can label this store's transitions for this agent, one per
+// probe name; those whose needs the agent or the store cannot meet are left out.
+std::vector<LabelSource> label_sources(ReplayStore& store, PhysicsReplay& env, Agent& agent, const ProbeOptions& options,
+                                       bool canonical) {
+  std::vector<LabelSource> sources;
+  for (const std::string& relabeler_name : relabeler_names()) {
+    std::unique_ptr<Relabeler> relabeler = make_relabeler(relabeler_name);
+    const std::string name = relabeler->probe_name();
+    if (name.empty() || (canonical && !relabeler->labels_canonical_batches())) continue;
+    if (std::any_of(sources.begin(), sources.end(), [&](const LabelSource& s) { return s.name == name; })) continue;
+    const RelabelerNeeds needs = relabeler->needs();
+    if (needs.inverse_dynamics && !options.include_trained_labels) continue;
+    if (needs.physics_states && !store.has_physics()) continue;
+    if (needs.stored_labels && !store.has_stored_labels()) continue;
+    try {
+      relabeler->bind(agent, "the run's agent");
+    } catch (const UsageError&) {
+      continue;  // e.g. idm on an agent without an IDM: there are no such labels to probe
     }
-    return c;
-  };
-  for (int sweep = 0; sweep < kSearchSweeps; ++sweep) {
-    for (std::size_t d = 0; d < best.size(); ++d) {
-      double lo = low[d], hi = high[d];
-      double x1 = hi - kInverseGolden * (hi - lo), x2 = lo + kInverseGolden * (hi - lo);
-      double f1 = cost_at(d, x1), f2 = cost_at(d, x2);
-      for (int step = 0; step < kSearchSteps; ++step) {
-        if (f1 < f2) {
-          hi = x2;
-          x2 = x1;
-          f2 = f1;
-          x1 = hi - kInverseGolden * (hi - lo);
-          f1 = cost_at(d, x1);
-        } else {
-          lo = x1;
-          x1 = x2;
-          f1 = f2;
-          x2 = lo + kInverseGolden * (hi - lo);
-          f2 = cost_at(d, x2);
+    relabeler->attach(RelabelerResources{&store, &env});
+    sources.push_back({name, std::move(relabeler)});
+  }
+  return sources;
+}
+
+// Each coordinate's spread over a set of recorded end states (nq + nv values each).
+std::vector<double> coordinate_scales(const std::vector<const double*>& states, int coordinates) {
+  const double count = static_cast<double>(states.size());
+  std::vector<double> scale(coordinates, 0.0);
+  for (int d = 0; d < coordinates; ++d) {
+    double mean = 0.0;
+    for (const double* state : states) mean += state[d];
+    mean /= count;
+    double variance = 0.0;
+    for (const double* state : states) variance += (state[d] - mean) * (state[d] - mean);
+    scale[d] = std::max(std::sqrt(variance / count), kMinimumScale);
+  }
+  return scale;
+}
+
+// Scores the candidates of one view over its samples: each candidate's sequences are replayed
+// from the samples' start states and compared with their recorded end states.
+class ViewScorer {
+ public:
+  ViewScorer(PhysicsReplay& env, const ReplayStore& store, const TransitionBatch& batch,
+             const std::vector<std::pair<std::int64_t, std::int64_t>>& frames, const std::vector<std::int64_t>& positions,
+             std::vector<double> scale, std::size_t candidates, int rendered)
+      : env_(env),
+        store_(store),
+        batch_(batch),
+        frames_(frames),
+        positions_(positions),
+        scale_(std::move(scale)),
+        rendered_(rendered),
+        coordinate_name_(env.coordinate_names()),
+        errors_(candidates, std::vector<double>(frames.size())),
+        positions_error_(candidates, 0.0),
+        velocities_error_(candidates, 0.0),
+        rewards_error_(candidates, 0.0),
+        pixel_totals_(candidates, 0.0),
+        worst_(candidates) {
+    const EnvSpec& spec = env.spec();
+    qpos_ = spec.physics_qpos_dim;
+    qvel_ = spec.physics_qvel_dim;
+    if (static_cast<int>(coordinate_name_.size()) != qpos_ + qvel_) {
+      usage_error("cannot probe: the env's model has {} qpos and qvel coordinates, its spec {}", coordinate_name_.size(),
+                  qpos_ + qvel_);
+    }
+    if (rendered_ > 0) frame_.resize(spec.frame_bytes());
+  }
+
+  const double* target(int i) const { return store_.physics_state(frames_[i].second) + 1; }
+
+  // Replays candidate c's sequence for sample i (offset = l, the env steps since its decision).
+  void score(std::size_t c, int i, const ActionSequence& sequence, int offset) {
+    const double* start_state = store_.physics_state(frames_[i].first);
+    start_.assign(start_state, start_state + store_.options().physics_state_dim);
+    double reward = 0.0;
+    replay_window(env_, start_, sequence, reached_, &reward);
+    const SquaredWindowError squared = squared_window_error(reached_, target(i), scale_.data(), qpos_, qvel_);
+    const double error = std::sqrt(squared.total / (qpos_ + qvel_));
+    errors_[c][i] = error;
+    positions_error_[c] += qpos_ > 0 ? std::sqrt(squared.position / qpos_) : 0.0;
+    velocities_error_[c] += qvel_ > 0 ? std::sqrt(squared.velocity / qvel_) : 0.0;
+    rewards_error_[c] += std::abs(reward - static_cast<double>(batch_.rewards[i]));
+    if (i == 0 || error > worst_[c].state_error) {
+      const double* recorded = target(i);
+      int largest = 0;
+      for (int d = 1; d < qpos_ + qvel_; ++d) {
+        if (std::abs(reached_[1 + d] - recorded[d]) / scale_[d] > std::abs(reached_[1 + largest] - recorded[largest]) / scale_[largest]) {
+          largest = d;
         }
       }
+      worst_[c] = {error, positions_[i], batch_.env_steps[i], offset, coordinate_name_[largest],
+                   reached_[1 + largest] - recorded[largest], scale_[largest]};
+    }
+    if (i < rendered_) {
+      env_.render_into(frame_.data());
+      // The stored end frame is next_obs's newest frame.
+      const std::size_t frame_bytes = frame_.size();
+      const std::uint8_t* stored = batch_.next_obs_pixels.data() +
+                                   static_cast<std::size_t>(i) * batch_.channels * batch_.height * batch_.width +
+                                   (store_.options().frame_stack - 1) * frame_bytes;
+      std::uint64_t absolute = 0;
+      for (std::size_t b = 0; b < frame_bytes; ++b) absolute += std::abs(int(frame_[b]) - int(stored[b]));
+      pixel_totals_[c] += static_cast<double>(absolute) / (255.0 * static_cast<double>(frame_bytes));
     }
   }
-  return best;
+
+  CandidateError result(std::size_t c) const {
+    const double n = static_cast<double>(frames_.size());
+    CandidateError error;
+    double total = 0.0;
+    for (const double value : errors_[c]) total += value;
+    error.state_error = total / n;
+    error.median_state_error = median_of(errors_[c]);
+    error.position_error = positions_error_[c] / n;
+    error.velocity_error = velocities_error_[c] / n;
+    error.reward_error = rewards_error_[c] / n;
+    error.worst = worst_[c];
+    if (rendered_ > 0) error.pixel_error = pixel_totals_[c] / rendered_;
+    return error;
+  }
+
+ private:
+  PhysicsReplay& env_;
+  const ReplayStore& store_;
+  const TransitionBatch& batch_;
+  const std::vector<std::pair<std::int64_t, std::int64_t>>& frames_;
+  const std::vector<std::int64_t>& positions_;
+  std::vector<double> scale_;
+  int rendered_;
+  int qpos_ = 0, qvel_ = 0;
+  std::vector<std::string> coordinate_name_;
+  std::vector<std::vector<double>> errors_;
+  std::vector<double> positions_error_, velocities_error_, rewards_error_, pixel_totals_;
+  std::vector<WorstSample> worst_;
+  std::vector<double> start_, reached_;
+  std::vector<std::uint8_t> frame_;
+};
+
+// The view's samples: positions drawn uniformly from the `population` oldest, their batch, their
+// start and end frames, and the coordinates' scales.
+struct ViewSamples {
+  std::vector<std::int64_t> positions;
+  TransitionBatch batch;
+  std::vector<std::pair<std::int64_t, std::int64_t>> frames;
+  std::vector<double> scale;
+};
+
+ViewSamples draw_samples(ReplayStore& store, ReplayView view, std::int64_t population, int n, ProbeScale scale,
+                         int coordinates, std::mt19937_64& generator) {
+  ViewSamples samples;
+  samples.positions.resize(n);
+  for (std::int64_t& position : samples.positions) {
+    position = static_cast<std::int64_t>(uniform_index(generator, static_cast<std::size_t>(population)));
+  }
+  store.gather(view, samples.positions, samples.batch);
+  samples.frames.resize(n);
+  std::vector<const double*> spread;
+  for (int i = 0; i < n; ++i) {
+    samples.frames[i] = store.newest_frame_ids(view, samples.positions[i]);
+    if (scale == ProbeScale::Samples) spread.push_back(store.physics_state(samples.frames[i].second) + 1);
+  }
+  if (scale == ProbeScale::D2) {
+    spread.reserve(static_cast<std::size_t>(population));
+    for (std::int64_t j = 0; j < population; ++j) spread.push_back(store.physics_state(store.newest_frame_ids(view, j).second) + 1);
+  }
+  samples.scale = coordinate_scales(spread, coordinates);
+  return samples;
+}
+
+std::vector<double> uniform_action(const EnvSpec& spec, std::mt19937_64& generator) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<double> action(spec.action_dim);
+  for (int d = 0; d < spec.action_dim; ++d) action[d] = spec.action_low[d] + unit(generator) * (spec.action_high[d] - spec.action_low[d]);
+  return action;
+}
+
+std::vector<std::string> labelled(const std::vector<LabelSource>& sources) {
+  std::vector<std::string> names;
+  for (const LabelSource& source : sources) names.push_back(source.name);
+  return names;
+}
+
+// The d1 view: D1 windows hold one action for their K steps (fewer at a time limit).
+std::map<std::string, CandidateError> probe_d1(ReplayStore& store, PhysicsReplay& env, Agent& agent,
+                                               const ProbeOptions& options, std::mt19937_64& generator) {
+  const EnvSpec& spec = env.spec();
+  const int a = store.options().action_dim;
+  const int n = options.samples;
+  const int coordinates = spec.physics_qpos_dim + spec.physics_qvel_dim;
+  ViewSamples samples = draw_samples(store, ReplayView::D1, store.d1_size(), n, options.scale, coordinates, generator);
+  std::vector<LabelSource> sources = label_sources(store, env, agent, options, /*canonical=*/true);
+  std::vector<std::vector<float>> labels;
+  for (LabelSource& source : sources) {
+    TransitionBatch copy = samples.batch;
+    source.relabeler->label(copy);
+    labels.push_back(copy.actions);
+  }
+  std::vector<std::string> names = {"recorded"};
+  for (const std::string& name : labelled(sources)) names.push_back(name);
+  names.push_back("random");
+  ViewScorer scorer(env, store, samples.batch, samples.frames, samples.positions, samples.scale, names.size(), 0);
+  for (int i = 0; i < n; ++i) {
+    // Frames are stored at every env step: the id difference is the window's steps.
+    const int steps = static_cast<int>(samples.frames[i].second - samples.frames[i].first);
+    const std::vector<double> action = row_of(samples.batch.actions, i, a);
+    const std::vector<double> random = uniform_action(spec, generator);
+    for (std::size_t c = 0; c < names.size(); ++c) {
+      const std::vector<double>& chosen =
+          c == 0 ? action : c + 1 == names.size() ? random : row_of(labels[c - 1], i, a);
+      scorer.score(c, i, held(chosen, steps), 0);
+    }
+  }
+  std::map<std::string, CandidateError> result;
+  for (std::size_t c = 0; c < names.size(); ++c) result[names[c]] = scorer.result(c);
+  return result;
+}
+
+std::vector<std::string> candidate_names(bool canonical) {
+  std::vector<std::string> names = {"recorded"};
+  for (const std::string& relabeler_name : relabeler_names()) {
+    const std::unique_ptr<Relabeler> relabeler = make_relabeler(relabeler_name);
+    const std::string name = relabeler->probe_name();
+    if (name.empty() || (canonical && !relabeler->labels_canonical_batches())) continue;
+    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+  }
+  if (!canonical) {
+    names.push_back("best");
+    names.push_back("hold");
+  }
+  names.push_back("random");
+  return names;
+}
+
+nlohmann::json candidates_json(const std::map<std::string, CandidateError>& candidates, const std::vector<std::string>& names) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const std::string& name : names) {
+    const auto found = candidates.find(name);
+    if (found == candidates.end()) {
+      out[name] = nullptr;
+      continue;
+    }
+    nlohmann::json entry;
+    entry["state_error"] = found->second.state_error;
+    entry["median_state_error"] = found->second.median_state_error;
+    entry["position_error"] = found->second.position_error;
+    entry["velocity_error"] = found->second.velocity_error;
+    entry["reward_error"] = found->second.reward_error;
+    const WorstSample& worst = found->second.worst;
+    entry["worst"] = {{"state_error", worst.state_error}, {"d2_position", worst.d2_position},
+                      {"env_step", worst.env_step},       {"offset", worst.offset},
+                      {"coordinate", worst.coordinate},   {"deviation", worst.deviation},
+                      {"scale", worst.scale}};
+    entry["pixel_error"] = found->second.pixel_error ? nlohmann::json(*found->second.pixel_error) : nlohmann::json();
+    out[name] = entry;
+  }
+  return out;
 }
 
 }  // namespace
@@ -127,10 +324,9 @@ ProbeScale parse_probe_scale(const std::string& text, const std::string& what) {
               what, text);
 }
 
-const std::vector<std::string>& probe_candidate_names() {
-  static const std::vector<std::string> names = {"recorded", "idm", "average", "best", "hold", "random"};
-  return names;
-}
+std::vector<std::string> probe_candidate_names() { return candidate_names(false); }
+
+std::vector<std::string> probe_d1_candidate_names() { return candidate_names(true); }
 
 std::string probe_unavailable_reason(const ReplayStore& store) {
   if (!store.has_d2()) {
@@ -144,7 +340,7 @@ std::string probe_unavailable_reason(const ReplayStore& store) {
   return "";
 }
 
-ProbeResult probe_pseudo_actions(ReplayStore& store, DmcEnv& env, Agent& agent, const ProbeOptions& options) {
+ProbeResult probe_pseudo_actions(ReplayStore& store, PhysicsReplay& env, Agent& agent, const ProbeOptions& options) {
   const std::string reason = probe_unavailable_reason(store);
   if (!reason.empty()) usage_error("cannot probe pseudo-actions: {}", reason);
   if (options.samples < 1) usage_error("probe samples = {} is out of range: it must be >= 1", options.samples);
@@ -172,151 +368,56 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, DmcEnv& env, Agent& agent, 
   const int a = replay.action_dim;
   const int n = options.samples;
   const int rendered = pixels ? std::min(options.pixel_samples, n) : 0;
+  const int coordinates = spec.physics_qpos_dim + spec.physics_qvel_dim;
   std::mt19937_64 generator(options.seed);
-  std::vector<std::int64_t> positions(n);
-  for (std::int64_t& position : positions) {
-    position = static_cast<std::int64_t>(uniform_index(generator, static_cast<std::size_t>(population)));
+  ViewSamples samples = draw_samples(store, ReplayView::D2, population, n, options.scale, coordinates, generator);
+  const TransitionBatch& batch = samples.batch;
+
+  std::vector<LabelSource> sources = label_sources(store, env, agent, options, /*canonical=*/false);
+  std::map<std::string, std::vector<float>> labels;
+  for (LabelSource& source : sources) {
+    TransitionBatch copy = batch;
+    source.relabeler->label(copy);
+    labels[source.name] = copy.actions;
   }
-  TransitionBatch batch;
-  store.gather(ReplayView::D2, positions, batch);
-
-  auto* inverse_dynamics = dynamic_cast<InverseDynamicsAgent*>(&agent);
-  const bool has_idm =
-      options.include_idm && inverse_dynamics != nullptr && inverse_dynamics->has_inverse_dynamics();
-  if (has_idm) inverse_dynamics->infer_pseudo_actions(batch);
-
   std::vector<std::string> names;
   for (const std::string& name : probe_candidate_names()) {
-    if (name == "idm" && !has_idm) continue;
     if (name == "best" && !options.include_best) continue;
+    const bool built_in = name == "recorded" || name == "best" || name == "hold" || name == "random";
+    if (!built_in && labels.count(name) == 0) continue;
     names.push_back(name);
   }
 
-  // Coordinates compared: qpos and qvel, which follow the time at index 0.
-  const int first = 1;
-  const int coordinates = spec.physics_qpos_dim + spec.physics_qvel_dim;
-  const std::vector<std::string> coordinate_name = coordinate_names(*env.physics().model());
-  if (static_cast<int>(coordinate_name.size()) != coordinates) {
-    usage_error("cannot probe: the env's model has {} qpos and qvel coordinates, its spec {}", coordinate_name.size(),
-                coordinates);
-  }
-  std::vector<std::vector<double>> targets(n);  // recorded end states, [n][coordinates]
-  std::vector<std::pair<std::int64_t, std::int64_t>> frames(n);  // frame ids of o_u and o_{u+K}
-  // Per candidate: each sample's state error, the worst sample, and the sum of the pixel errors.
-  std::vector<std::vector<double>> state_errors(names.size(), std::vector<double>(n));
-  std::vector<WorstSample> worst(names.size());
-  std::vector<double> pixel_totals(names.size(), 0.0);
-
-  const std::size_t frame_bytes = spec.frame_bytes();
-  std::vector<std::uint8_t> frame(pixels ? frame_bytes : 0);
-  std::vector<double> start(static_cast<std::size_t>(replay.physics_state_dim));
-  std::vector<double> reached;
+  ViewScorer scorer(env, store, batch, samples.frames, samples.positions, samples.scale, names.size(), rendered);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-
-  // The recorded end states first: their spread scales each coordinate, and the search for the
-  // best constant action minimises the same normalised error the table reports.
   for (int i = 0; i < n; ++i) {
-    frames[i] = store.newest_frame_ids(ReplayView::D2, positions[i]);
-    const double* end_state = store.physics_state(frames[i].second);
-    targets[i].assign(end_state + first, end_state + first + coordinates);
-  }
-  // Each coordinate's spread over the recorded end states of the samples, or of every D2
-  // transition drawn from.
-  std::vector<const double*> spread_states;
-  if (options.scale == ProbeScale::D2) {
-    spread_states.reserve(static_cast<std::size_t>(population));
-    for (std::int64_t j = 0; j < population; ++j) {
-      spread_states.push_back(store.physics_state(store.newest_frame_ids(ReplayView::D2, j).second) + first);
-    }
-  } else {
-    for (const std::vector<double>& target : targets) spread_states.push_back(target.data());
-  }
-  const double count = static_cast<double>(spread_states.size());
-  std::vector<double> scale(coordinates, 0.0);
-  for (int d = 0; d < coordinates; ++d) {
-    double mean = 0.0;
-    for (const double* state : spread_states) mean += state[d];
-    mean /= count;
-    double variance = 0.0;
-    for (const double* state : spread_states) variance += (state[d] - mean) * (state[d] - mean);
-    scale[d] = std::max(std::sqrt(variance / count), kMinimumScale);
-  }
-
-  for (int i = 0; i < n; ++i) {
-    const double* start_state = store.physics_state(frames[i].first);
-    start.assign(start_state, start_state + replay.physics_state_dim);
-    const auto roll_out = [&](const ActionSequence& sequence) {
-      env.restore_physics(start);
-      for (const std::vector<double>& action : sequence) env.step_physics(action);
-      env.physics().flat_state(reached);
-    };
-    // Sum over coordinates of ((reached - recorded) / scale)^2 for the state reached last.
-    const auto squared_error = [&] {
-      double squared = 0.0;
-      for (int d = 0; d < coordinates; ++d) {
-        const double normalised = (reached[first + d] - targets[i][d]) / scale[d];
-        squared += normalised * normalised;
-      }
-      return squared;
-    };
-    const auto held_cost = [&](const std::vector<double>& action) {
-      roll_out(held(action, k));
-      return squared_error();
-    };
-
     const std::vector<double> first_action = row_of(batch.window_first_actions, i, a);
     const std::vector<double> second_action = row_of(batch.window_second_actions, i, a);
-    const double weight = batch.window_first_weights[i];
     // The window's first action drove K - l of the K steps: weight = (K - l) / K.
-    const int first_steps = static_cast<int>(std::lround(weight * k));
+    const int first_steps = static_cast<int>(std::lround(batch.window_first_weights[i] * k));
     std::vector<double> average(a), random(a);
     for (int d = 0; d < a; ++d) {
-      average[d] = weight * first_action[d] + (1.0 - weight) * second_action[d];
+      average[d] = window_average(batch, i, d);
       random[d] = spec.action_low[d] + unit(generator) * (spec.action_high[d] - spec.action_low[d]);
     }
-
     for (std::size_t c = 0; c < names.size(); ++c) {
       const std::string& name = names[c];
       ActionSequence sequence;
       if (name == "recorded") {
         sequence = held(first_action, first_steps);
         sequence.insert(sequence.end(), k - first_steps, second_action);
-      } else if (name == "idm") {
-        sequence = held(row_of(batch.actions, i, a), k);
-      } else if (name == "average") {
-        sequence = held(average, k);
       } else if (name == "best") {
-        sequence = held(best_constant_action(average, spec.action_low, spec.action_high, held_cost), k);
+        const std::vector<double> start(store.physics_state(samples.frames[i].first),
+                                        store.physics_state(samples.frames[i].first) + replay.physics_state_dim);
+        sequence = held(best_constant_action(env, start, scorer.target(i), samples.scale.data(), k, average), k);
       } else if (name == "hold") {
         sequence = held(first_action, k);
-      } else {
+      } else if (name == "random") {
         sequence = held(random, k);
+      } else {
+        sequence = held(row_of(labels.at(name), i, a), k);
       }
-      roll_out(sequence);
-      const double error = std::sqrt(squared_error() / coordinates);
-      state_errors[c][i] = error;
-      if (i == 0 || error > worst[c].state_error) {
-        int largest = 0;
-        for (int d = 1; d < coordinates; ++d) {
-          if (std::abs(reached[first + d] - targets[i][d]) / scale[d] >
-              std::abs(reached[first + largest] - targets[i][largest]) / scale[largest]) {
-            largest = d;
-          }
-        }
-        worst[c] = {error,  positions[i], batch.env_steps[i], k - first_steps, coordinate_name[largest],
-                    reached[first + largest] - targets[i][largest], scale[largest]};
-      }
-
-      if (i < rendered) {
-        env.render_into(frame.data());
-        // The stored o_{u+K} is next_obs's newest frame.
-        const std::uint8_t* stored = batch.next_obs_pixels.data() +
-                                     static_cast<std::size_t>(i) * batch.channels * batch.height * batch.width +
-                                     (replay.frame_stack - 1) * frame_bytes;
-        std::uint64_t absolute = 0;
-        for (std::size_t b = 0; b < frame_bytes; ++b) absolute += std::abs(int(frame[b]) - int(stored[b]));
-        pixel_totals[c] += static_cast<double>(absolute) / (255.0 * static_cast<double>(frame_bytes));
-      }
+      scorer.score(c, i, sequence, k - first_steps);
     }
   }
 
@@ -326,16 +427,8 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, DmcEnv& env, Agent& agent, 
   result.pixel_samples = rendered;
   result.action_repeat = k;
   result.env_steps = store.env_steps_added();
-  for (std::size_t c = 0; c < names.size(); ++c) {
-    CandidateError error;
-    double total = 0.0;
-    for (const double value : state_errors[c]) total += value;
-    error.state_error = total / n;
-    error.median_state_error = median_of(state_errors[c]);
-    error.worst = worst[c];
-    if (rendered > 0) error.pixel_error = pixel_totals[c] / rendered;
-    result.candidates[names[c]] = error;
-  }
+  for (std::size_t c = 0; c < names.size(); ++c) result.candidates[names[c]] = scorer.result(c);
+  if (options.include_d1 && store.d1_size() > 0) result.d1_candidates = probe_d1(store, env, agent, options, generator);
   return result;
 }
 
@@ -346,25 +439,8 @@ nlohmann::json probe_json(const ProbeResult& result) {
   json["pixel_samples"] = result.pixel_samples;
   json["action_repeat"] = result.action_repeat;
   json["env_steps"] = result.env_steps;
-  nlohmann::json candidates = nlohmann::json::object();
-  for (const std::string& name : probe_candidate_names()) {
-    const auto found = result.candidates.find(name);
-    if (found == result.candidates.end()) {
-      candidates[name] = nullptr;
-      continue;
-    }
-    nlohmann::json entry;
-    entry["state_error"] = found->second.state_error;
-    entry["median_state_error"] = found->second.median_state_error;
-    const WorstSample& worst = found->second.worst;
-    entry["worst"] = {{"state_error", worst.state_error}, {"d2_position", worst.d2_position},
-                      {"env_step", worst.env_step},       {"offset", worst.offset},
-                      {"coordinate", worst.coordinate},   {"deviation", worst.deviation},
-                      {"scale", worst.scale}};
-    entry["pixel_error"] = found->second.pixel_error ? nlohmann::json(*found->second.pixel_error) : nlohmann::json();
-    candidates[name] = entry;
-  }
-  json["candidates"] = candidates;
+  json["candidates"] = candidates_json(result.candidates, probe_candidate_names());
+  json["d1"] = result.d1_candidates.empty() ? nlohmann::json() : candidates_json(result.d1_candidates, probe_d1_candidate_names());
   return json;
 }
 

@@ -8,12 +8,21 @@
 // (DmcEnv::step_physics) and compares the state it reaches with the one stored with o_{u+K}:
 //
 //   recorded  the real sequence (a_t x (K - l), a_{t+K} x l): the zero-error check
-//   idm       the agent's inverse dynamics pseudo-action (agents that carry an IDM only)
-//   average   the window average ((K - l) a_t + l a_{t+K}) / K of prior work
+//   <label>   every registered relabeler's labels, under its probe_name(): average (the window
+//             average of prior work), idm (the agent's IDM, when it carries one), oracle (the
+//             labels an oracle run stored), and any relabeler added later, with no edit here.
+//             A relabeler the run's agent or store cannot serve is left out.
 //   best      the constant action that comes closest, searched per sample from the average
-//             (golden section, one coordinate at a time): how good any one label could be
+//             (envs/constant_action_search.h): how good any one label could be
 //   hold      a_t, the action being applied at u
 //   random    uniform in the action bounds
+//
+// Each candidate's error is also split into its qpos part and its qvel part (position_error,
+// velocity_error: the same root mean square over those coordinates only), and reward_error is
+// |the rewards summed along the replayed window - the recorded sum|. The d1 view scores the
+// candidates that apply on D1 windows (constant actions, known exactly): recorded (0 by
+// construction), the relabelers that label canonical batches (an IDM: its accuracy on its own
+// training distribution) and random, so that D1 accuracy and D2 transfer can be told apart.
 //
 // state_error: per sample, the root mean square over the qpos and qvel coordinates of
 // (reached - recorded) / scale, each coordinate's scale being the standard deviation of the
@@ -33,9 +42,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "agents/agent.h"
+#include "agents/api/agent.h"
 #include "buffers/replay_store.h"
-#include "envs/dmc_env.h"
+#include "envs/physics_replay.h"
 
 namespace skipframe {
 
@@ -56,7 +65,10 @@ struct ProbeOptions {
   // Draw only from the d2_oldest oldest D2 transitions held (0: from all of them). While nothing
   // has left the D2 ring, that is exactly what D2 held when it had d2_oldest transitions.
   std::int64_t d2_oldest = 0;
-  bool include_idm = true;  // false: no idm candidate, even when the agent carries an IDM
+  // false: no candidate whose labels come from a model that trains on (an IDM): probing an
+  // earlier env step from a later checkpoint cannot give that step's labels back.
+  bool include_trained_labels = true;
+  bool include_d1 = true;  // also the d1 view
   // false: no best candidate. Its search replays each sample 44 x (action dims) + 2 times, the
   // other candidates once each, so it is most of what a probe costs; leaving it out changes no
   // other candidate's numbers (the samples and the random actions are drawn the same).
@@ -78,6 +90,9 @@ struct WorstSample {
 struct CandidateError {
   double state_error = 0.0;         // the mean over samples
   double median_state_error = 0.0;  // the median over samples
+  double position_error = 0.0;      // the mean over samples of the qpos coordinates' part
+  double velocity_error = 0.0;      // and of the qvel coordinates'
+  double reward_error = 0.0;        // mean |replayed reward sum - recorded reward sum|
   WorstSample worst;
   std::optional<double> pixel_error;  // absent when nothing was rendered
 };
@@ -88,9 +103,12 @@ struct ProbeResult {
   int pixel_samples = 0;
   int action_repeat = 0;
   std::int64_t env_steps = 0;  // env steps the store had taken in when probed
-  // "recorded", "average", "hold", "random", "best" unless left out, and "idm" when the agent
-  // carries an IDM.
+  // By candidate name (probe_candidate_names()); only those that applied.
   std::map<std::string, CandidateError> candidates;
+  // The d1 view (ProbeOptions::include_d1): recorded, the relabelers that label canonical
+  // batches, random; the same samples count, drawn from D1. worst.d2_position is then a D1
+  // position and worst.offset 0.
+  std::map<std::string, CandidateError> d1_candidates;
 };
 
 // The seed of the trainer's probe at `env_steps` of a run seeded `run_seed`: a stream of its own,
@@ -98,22 +116,26 @@ struct ProbeResult {
 // later checkpoint can probe again what the trainer probed (skipframe probe --as-of-env-step).
 std::uint64_t in_training_probe_seed(int run_seed, std::int64_t env_steps);
 
-// The candidate names, in the order tables list them.
-const std::vector<std::string>& probe_candidate_names();
+// The candidate names, in the order tables list them: recorded, the registered relabelers' probe
+// names (registry order), best, hold, random.
+std::vector<std::string> probe_candidate_names();
+// Those the d1 view can hold: recorded, the relabelers that label canonical batches, random.
+std::vector<std::string> probe_d1_candidate_names();
 
 // Why `store` cannot be probed (no D2, no physics states, D2 empty), or an empty string.
 std::string probe_unavailable_reason(const ReplayStore& store);
 
 // Probes `store` on `env` (an env of the store's task, with the run's render settings: it is
-// stepped and rendered, and needs reset() before it is used as an env again). `agent` supplies the
-// IDM pseudo-actions when it carries an IDM. UsageError when probe_unavailable_reason() is not
-// empty, samples < 1, or d2_oldest is negative or more than D2 holds.
-ProbeResult probe_pseudo_actions(ReplayStore& store, DmcEnv& env, Agent& agent, const ProbeOptions& options);
+// stepped and rendered, and an Env needs reset() before it is used as one again). The relabelers
+// are bound to `agent` (an IDM's labels are its). UsageError when probe_unavailable_reason() is
+// not empty, samples < 1, or d2_oldest is negative or more than D2 holds.
+ProbeResult probe_pseudo_actions(ReplayStore& store, PhysicsReplay& env, Agent& agent, const ProbeOptions& options);
 
 // {"samples": N, "scale": "samples" or "d2", "pixel_samples": P, "action_repeat": K, "env_steps": E,
-// "candidates": {"recorded": {"state_error": mean, "median_state_error": m, "worst": {"state_error", "d2_position",
-// "env_step", "offset", "coordinate", "deviation", "scale"}, "pixel_error": y or null}, ...,
-// "idm": {...} or null}}
+// "candidates": {"recorded": {"state_error": mean, "median_state_error": m, "position_error": p,
+// "velocity_error": v, "reward_error": r, "worst": {"state_error", "d2_position", "env_step", "offset",
+// "coordinate", "deviation", "scale"}, "pixel_error": y or null}, ..., "idm": {...} or null},
+// "d1": {"recorded": {...}, "idm": {...} or null, "random": {...}} or null}
 nlohmann::json probe_json(const ProbeResult& result);
 
 }  // namespace skipframe

@@ -8,6 +8,9 @@
 namespace skipframe {
 namespace {
 
+// Tables whose keys belong to the method's agent, relabeler and augmentation.
+constexpr const char* kMethodSections[] = {"agent", "relabeler", "augment"};
+
 SettingsTable<TrainerSettings> build_table() {
   using S = TrainerSettings;
   SettingsTable<S> table("setting");
@@ -103,11 +106,14 @@ const SettingsTable<TrainerSettings>& trainer_settings() {
 
 TrainerSettings trainer_settings_from(const Config& config) {
   std::vector<std::string> allowed = trainer_settings().keys();
-  allowed.push_back("agent.*");
+  // The method's own tables are checked against the method's parts (experiments/run/training_run.cpp).
+  for (const char* section : kMethodSections) allowed.push_back(std::string(section) + ".*");
   check_known_keys(config, allowed, "settings");
   TrainerSettings settings;
   for (const std::string& key : config.keys()) {
-    if (key.rfind("agent.", 0) == 0) continue;
+    bool method_key = false;
+    for (const char* section : kMethodSections) method_key = method_key || key.rfind(std::string(section) + ".", 0) == 0;
+    if (method_key) continue;
     trainer_settings().set(settings, key, settings_text::unquote(config.value_text(key)));
   }
   return settings;

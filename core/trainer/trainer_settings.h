@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <string>
 
-#include "agents/settings_table.h"
-#include "core/config.h"
+#include "core/util/settings_table.h"
+#include "core/util/config.h"
 
 namespace skipframe {
 

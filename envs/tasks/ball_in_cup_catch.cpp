@@ -4,7 +4,7 @@
 // while the ball is inside the cup, 0 otherwise (sparse).
 #include <cmath>
 
-#include "envs/tasks/task_factories.h"
+#include "envs/task_registry.h"
 
 namespace skipframe {
 namespace {
@@ -63,6 +63,6 @@ class BallInCupCatch : public Task {
 
 }  // namespace
 
-std::unique_ptr<Task> make_ball_in_cup_catch() { return std::make_unique<BallInCupCatch>(); }
+static const TaskRegistration registration{"ball_in_cup-catch", [] { return std::make_unique<BallInCupCatch>(); }, 30};
 
 }  // namespace skipframe

@@ -4,7 +4,7 @@
 // the pole turns slowly and little force is used.
 #include <cmath>
 
-#include "envs/tasks/task_factories.h"
+#include "envs/task_registry.h"
 #include "envs/tolerance.h"
 
 namespace skipframe {
@@ -66,6 +66,6 @@ class CartpoleSwingup : public Task {
 
 }  // namespace
 
-std::unique_ptr<Task> make_cartpole_swingup() { return std::make_unique<CartpoleSwingup>(); }
+static const TaskRegistration registration{"cartpole-swingup", [] { return std::make_unique<CartpoleSwingup>(); }, 20};
 
 }  // namespace skipframe

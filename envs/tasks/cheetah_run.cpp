@@ -6,7 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "envs/tasks/task_factories.h"
+#include "envs/task_registry.h"
 #include "envs/tolerance.h"
 
 namespace skipframe {
@@ -65,6 +65,6 @@ class CheetahRun : public Task {
 
 }  // namespace
 
-std::unique_ptr<Task> make_cheetah_run() { return std::make_unique<CheetahRun>(); }
+static const TaskRegistration registration{"cheetah-run", [] { return std::make_unique<CheetahRun>(); }, 10};
 
 }  // namespace skipframe

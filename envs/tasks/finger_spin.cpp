@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "envs/randomizers.h"
-#include "envs/tasks/task_factories.h"
+#include "envs/task_registry.h"
 
 namespace skipframe {
 namespace {
@@ -74,6 +74,6 @@ class FingerSpin : public Task {
 
 }  // namespace
 
-std::unique_ptr<Task> make_finger_spin() { return std::make_unique<FingerSpin>(); }
+static const TaskRegistration registration{"finger-spin", [] { return std::make_unique<FingerSpin>(); }, 70};
 
 }  // namespace skipframe

@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "envs/randomizers.h"
-#include "envs/tasks/task_factories.h"
+#include "envs/task_registry.h"
 #include "envs/tolerance.h"
 
 namespace skipframe {
@@ -63,6 +63,6 @@ class HopperHop : public Task {
 
 }  // namespace
 
-std::unique_ptr<Task> make_hopper_hop() { return std::make_unique<HopperHop>(); }
+static const TaskRegistration registration{"hopper-hop", [] { return std::make_unique<HopperHop>(); }, 50};
 
 }  // namespace skipframe

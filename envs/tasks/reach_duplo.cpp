@@ -13,7 +13,7 @@
 #include <spdlog/spdlog.h>
 
 #include "envs/inverse_kinematics.h"
-#include "envs/tasks/task_factories.h"
+#include "envs/task_registry.h"
 #include "envs/tolerance.h"
 
 namespace skipframe {
@@ -350,6 +350,6 @@ class ReachDuplo : public Task {
 
 }  // namespace
 
-std::unique_ptr<Task> make_reach_duplo() { return std::make_unique<ReachDuplo>(); }
+static const TaskRegistration registration{"reach-duplo", [] { return std::make_unique<ReachDuplo>(); }, 80};
 
 }  // namespace skipframe

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "envs/randomizers.h"
-#include "envs/tasks/task_factories.h"
+#include "envs/task_registry.h"
 #include "envs/tolerance.h"
 
 namespace skipframe {
@@ -77,6 +77,6 @@ class ReacherEasy : public Task {
 
 }  // namespace
 
-std::unique_ptr<Task> make_reacher_easy() { return std::make_unique<ReacherEasy>(); }
+static const TaskRegistration registration{"reacher-easy", [] { return std::make_unique<ReacherEasy>(); }, 40};
 
 }  // namespace skipframe

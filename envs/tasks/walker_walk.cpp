@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "envs/randomizers.h"
-#include "envs/tasks/task_factories.h"
+#include "envs/task_registry.h"
 #include "envs/tolerance.h"
 
 namespace skipframe {
@@ -67,6 +67,6 @@ class WalkerWalk : public Task {
 
 }  // namespace
 
-std::unique_ptr<Task> make_walker_walk() { return std::make_unique<WalkerWalk>(); }
+static const TaskRegistration registration{"walker-walk", [] { return std::make_unique<WalkerWalk>(); }, 60};
 
 }  // namespace skipframe

@@ -5,8 +5,8 @@
 #include <cmath>
 
 #include "agent_test_helpers.h"
-#include "agents/actor.h"
-#include "agents/tanh_gaussian.h"
+#include "agents/nn/actor.h"
+#include "agents/nn/tanh_gaussian.h"
 
 namespace skipframe {
 namespace {

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "agents/agent_context.h"
-#include "agents/sac_agent.h"
-#include "agents/sac_config.h"
+#include "agents/api/agent_context.h"
+#include "agents/sac/sac_agent.h"
+#include "agents/sac/sac_config.h"
 #include "buffers/transition_batch.h"
 
 namespace skipframe::testing {
@@ -86,6 +86,10 @@ inline TransitionBatch random_batch(const AgentContext& c, int batch_size, std::
     for (auto& v : b.window_second_actions) v = unit(rng);
     b.window_first_weights.resize(batch_size);
     for (int i = 0; i < batch_size; ++i) b.window_first_weights[i] = static_cast<float>(8 - (1 + i % 7)) / 8.0f;
+    // As a store with stored labels hands them out (the oracle relabeler's), drawn after the
+    // rest so that every other array is what it was before they existed.
+    b.stored_labels.resize(b.actions.size());
+    for (auto& v : b.stored_labels) v = unit(rng);
   }
   b.env_steps.resize(batch_size);
   for (int i = 0; i < batch_size; ++i) b.env_steps[i] = i;

@@ -5,11 +5,13 @@
 
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <set>
 
 #include "augment/augmentation.h"
+#include "augment/window_augmentation.h"
 #include "augment/augmentation_registry.h"
-#include "core/errors.h"
+#include "core/util/errors.h"
 
 namespace skipframe {
 namespace {
@@ -33,6 +35,15 @@ std::vector<std::uint8_t> coordinate_frames(int count) {
 // The float output back to bytes.
 torch::Tensor as_bytes(const torch::Tensor& out) { return (out * 255.0).round().to(torch::kInt32); }
 
+// The window augmentations, as the class that draws their windows.
+std::unique_ptr<WindowAugmentation> make_window(const std::string& name, const AugmentationOptions& o) {
+  std::unique_ptr<Augmentation> made = make_augmentation(name, o);
+  auto* window = dynamic_cast<WindowAugmentation*>(made.get());
+  if (window == nullptr) throw std::logic_error(name + " is not a window augmentation");
+  made.release();
+  return std::unique_ptr<WindowAugmentation>(window);
+}
+
 AugmentationOptions options(std::uint64_t seed = 123) {
   AugmentationOptions o;
   o.output_size = kCrop;
@@ -41,7 +52,7 @@ AugmentationOptions options(std::uint64_t seed = 123) {
 }
 
 TEST(RandomCrop, OffsetsCoverTheRangeUniformlyAndAreCentred) {
-  auto crop = make_augmentation("random_crop", options());
+  auto crop = make_window("random_crop", options());
   const int draws = 4000;
   const std::vector<SampleWindow> windows = crop->draw_windows(draws, kSize, kSize);
   std::vector<int> top_counts(kSize - kCrop + 1), left_counts(kSize - kCrop + 1);
@@ -68,7 +79,7 @@ TEST(RandomCrop, OffsetsCoverTheRangeUniformlyAndAreCentred) {
 TEST(RandomCrop, OneWindowForAllStackedFramesAndPixelsReadFromIt) {
   const int count = 32;
   const std::vector<std::uint8_t> pixels = coordinate_frames(count);
-  auto crop = make_augmentation("random_crop", options(5));
+  auto crop = make_window("random_crop", options(5));
   const torch::Tensor out = crop->augment(pixels.data(), count, kChannels, kSize, kSize, torch::kCPU);
   ASSERT_EQ(out.sizes(), (std::vector<std::int64_t>{count, kChannels, kCrop, kCrop}));
   ASSERT_EQ(out.scalar_type(), torch::kFloat);
@@ -92,7 +103,7 @@ TEST(RandomCrop, OneWindowForAllStackedFramesAndPixelsReadFromIt) {
 TEST(RandomCrop, ObsAndNextObsGetSeparateWindows) {
   const int count = 16;
   const std::vector<std::uint8_t> pixels = coordinate_frames(count);
-  auto crop = make_augmentation("random_crop", options(9));
+  auto crop = make_window("random_crop", options(9));
   const torch::Tensor pair = as_bytes(crop->augment_pair(pixels.data(), pixels.data(), count, kChannels, kSize, kSize, torch::kCPU));
   ASSERT_EQ(pair.size(0), 2 * count);
   int different = 0;
@@ -101,7 +112,7 @@ TEST(RandomCrop, ObsAndNextObsGetSeparateWindows) {
   }
   EXPECT_GT(different, count / 2);
   // augment_pair draws exactly what two augment() calls draw.
-  auto a = make_augmentation("random_crop", options(9));
+  auto a = make_window("random_crop", options(9));
   const torch::Tensor first = a->augment(pixels.data(), count, kChannels, kSize, kSize, torch::kCPU);
   const torch::Tensor second = a->augment(pixels.data(), count, kChannels, kSize, kSize, torch::kCPU);
   EXPECT_TRUE(torch::equal(as_bytes(torch::cat({first, second})), pair));
@@ -111,7 +122,7 @@ TEST(CenterCrop, ExactlyTheMiddleWindowScaledBy255) {
   const int count = 3;
   std::vector<std::uint8_t> pixels(static_cast<std::size_t>(count) * kChannels * kSize * kSize);
   for (std::size_t i = 0; i < pixels.size(); ++i) pixels[i] = static_cast<std::uint8_t>((i * 2654435761u) >> 7);
-  auto center = make_augmentation("center_crop", options());
+  auto center = make_window("center_crop", options());
   EXPECT_TRUE(center->is_deterministic());
   const torch::Tensor out = center->augment(pixels.data(), count, kChannels, kSize, kSize, torch::kCPU);
   const torch::Tensor input = torch::from_blob(pixels.data(), {count, kChannels, kSize, kSize}, torch::kUInt8);
@@ -120,7 +131,7 @@ TEST(CenterCrop, ExactlyTheMiddleWindowScaledBy255) {
   EXPECT_TRUE(torch::equal(out, expected));
   // The evaluation transform of every strategy is this center crop.
   for (const std::string name : {"random_crop", "random_shift"}) {
-    EXPECT_TRUE(torch::equal(make_augmentation(name, options())->center(pixels.data(), count, kChannels, kSize, kSize, torch::kCPU), expected)) << name;
+    EXPECT_TRUE(torch::equal(make_window(name, options())->evaluate(pixels.data(), count, kChannels, kSize, kSize, torch::kCPU), expected)) << name;
   }
 }
 
@@ -128,8 +139,8 @@ TEST(Augmentations, ChannelsLastOutputHoldsTheSameValues) {
   const int count = 5;
   const std::vector<std::uint8_t> pixels = coordinate_frames(count);
   for (const std::string name : {"identity", "center_crop", "random_crop", "random_shift"}) {
-    auto nchw = make_augmentation(name, options(4));
-    auto nhwc = make_augmentation(name, options(4));
+    auto nchw = make_window(name, options(4));
+    auto nhwc = make_window(name, options(4));
     nhwc->set_channels_last(true);
     const torch::Tensor a = nchw->augment(pixels.data(), count, kChannels, kSize, kSize, torch::kCPU);
     const torch::Tensor b = nhwc->augment(pixels.data(), count, kChannels, kSize, kSize, torch::kCPU);
@@ -141,7 +152,7 @@ TEST(Augmentations, ChannelsLastOutputHoldsTheSameValues) {
 
 TEST(Identity, TheWholeFrame) {
   const std::vector<std::uint8_t> pixels = coordinate_frames(2);
-  auto identity = make_augmentation("identity", options());
+  auto identity = make_window("identity", options());
   const torch::Tensor out = identity->augment(pixels.data(), 2, kChannels, kSize, kSize, torch::kCPU);
   const torch::Tensor input = torch::from_blob(const_cast<std::uint8_t*>(pixels.data()), {2, kChannels, kSize, kSize}, torch::kUInt8);
   EXPECT_TRUE(torch::equal(out, input.to(torch::kFloat) / 255.0f));
@@ -149,7 +160,7 @@ TEST(Identity, TheWholeFrame) {
 }
 
 TEST(RandomShift, ShiftsCoverMinusPadToPadAndPaddingReplicatesTheBorder) {
-  auto shift = make_augmentation("random_shift", options(77));
+  auto shift = make_window("random_shift", options(77));
   const int draws = 2000;
   std::vector<int> counts(9);
   double sum = 0.0;
@@ -187,7 +198,10 @@ TEST(RandomShift, ShiftsCoverMinusPadToPadAndPaddingReplicatesTheBorder) {
 }
 
 TEST(Augmentations, RegistryAndErrors) {
-  EXPECT_EQ(augmentation_names(), (std::vector<std::string>{"identity", "center_crop", "random_crop", "random_shift"}));
+  const std::vector<std::string> names = augmentation_names();
+  for (const char* name : {"identity", "center_crop", "random_crop", "random_shift", "cutout"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
+  }
   try {
     make_augmentation("flip", options());
     FAIL();
@@ -195,17 +209,17 @@ TEST(Augmentations, RegistryAndErrors) {
     EXPECT_NE(std::string(e.what()).find("'flip'"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("random_crop"), std::string::npos);
   }
-  auto crop = make_augmentation("random_crop", options());
+  auto crop = make_window("random_crop", options());
   std::vector<std::uint8_t> small(9 * 50 * 50);
   EXPECT_THROW(crop->augment(small.data(), 1, 9, 50, 50, torch::kCPU), UsageError);
 }
 
 TEST(Augmentations, GeneratorStateRoundTrips) {
-  auto a = make_augmentation("random_crop", options(3));
+  auto a = make_window("random_crop", options(3));
   a->draw_windows(10, kSize, kSize);
   const std::string state = a->rng_state();
   const auto first = a->draw_windows(20, kSize, kSize);
-  auto b = make_augmentation("random_crop", options(999));
+  auto b = make_window("random_crop", options(999));
   b->set_rng_state(state);
   const auto second = b->draw_windows(20, kSize, kSize);
   for (int i = 0; i < 20; ++i) {

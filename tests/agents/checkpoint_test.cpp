@@ -7,9 +7,9 @@
 #include <filesystem>
 
 #include "agent_test_helpers.h"
-#include "agents/conv_trunk.h"
-#include "agents/idm_relabeler.h"
-#include "core/errors.h"
+#include "agents/nn/conv_trunk.h"
+#include "agents/relabelers/idm_relabeler.h"
+#include "core/util/errors.h"
 
 namespace skipframe {
 namespace {
@@ -23,7 +23,9 @@ void train_a_little(SacAgent& agent, int first_index, int steps) {
     const TransitionBatch d1 = testing::random_batch(agent.context(), 6, 100 + first_index + i);
     agent.update(d1, first_index + i);
     TransitionBatch d2 = testing::random_batch(agent.context(), 6, 200 + first_index + i, true);
-    IdmRelabeler(true).update_critic_on_skipped(d2, agent);
+    IdmRelabeler relabeler(true);
+    relabeler.bind(agent, "sac");
+    relabeler.update_critic_on_skipped(d2);
   }
 }
 

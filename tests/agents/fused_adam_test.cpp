@@ -1,6 +1,6 @@
-// FusedAdam (agents/fused_adam.h): the same steps as LibTorch's Adam, the same checkpoints, and
+// FusedAdam (agents/nn/fused_adam.h): the same steps as LibTorch's Adam, the same checkpoints, and
 // LibTorch's own path for what it does not fuse.
-#include "agents/fused_adam.h"
+#include "agents/nn/fused_adam.h"
 
 #include <gtest/gtest.h>
 #include <torch/torch.h>

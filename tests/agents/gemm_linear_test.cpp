@@ -1,9 +1,9 @@
-// gemm_linear (agents/gemm_linear.h): the same values and gradients as LibTorch's linear, for every
+// gemm_linear (agents/nn/gemm_linear.h): the same values and gradients as LibTorch's linear, for every
 // combination of which inputs need a gradient, and the same parameters under GemmLinear's names.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
-#include "agents/gemm_linear.h"
+#include "agents/nn/gemm_linear.h"
 
 namespace skipframe {
 namespace {

@@ -11,7 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "agent_test_helpers.h"
-#include "agents/inverse_dynamics_agent.h"
+#include "agents/api/inverse_dynamics_agent.h"
 #include "envs/action_repeat.h"
 #include "envs/dmc_env.h"
 #include "envs/random_actions.h"
@@ -95,7 +95,7 @@ TEST(InverseDynamics, ExplainsNinetyPercentOfActionVarianceOnHeldOutCartpole) {
   TransitionBatch test = batch_of(held_out, all, state_dim);
   const std::vector<float> truth = test.actions;
   test.actions.clear();
-  inverse_dynamics_of(agent, "idm").infer_pseudo_actions(test);
+  inverse_dynamics_of(agent, "idm", "sac").infer_pseudo_actions(test);
   ASSERT_EQ(test.actions.size(), truth.size());
   // R^2 = 1 - SSE / SST over the selected held-out rows.
   const auto r_squared = [&](bool clear_only) {

@@ -1,12 +1,15 @@
-// Methods by name: the 7 presets map to the right (agent, augmentation, relabeler, M), every one
-// builds and runs one agent step of the trainer's call sequence, and unknown names are refused.
+// Methods by name: the shipped presets map to the right (agent, augmentation, relabeler, M), every
+// registered one builds and runs one agent step of the trainer's call sequence, and unknown names
+// are refused.
 #include <gtest/gtest.h>
 
 #include "agent_test_helpers.h"
-#include "agents/agent_registry.h"
-#include "agents/method.h"
+#include "agents/api/agent_registry.h"
+#include "agents/api/method.h"
 #include "augment/augmentation.h"
-#include "core/errors.h"
+#include "core/util/errors.h"
+
+#include <algorithm>
 
 namespace skipframe {
 namespace {
@@ -14,11 +17,11 @@ namespace {
 const std::map<std::string, std::string> kSmall = {{"hidden_dim", "32"},   {"feature_dim", "16"}, {"conv_filters", "8"},
                                                    {"image_size", "32"},   {"idm_hidden_dim", "32"}};
 
-TEST(MethodSpecs, TheSevenPresets) {
-  EXPECT_EQ(method_names(), (std::vector<std::string>{"sac", "sac_avg", "sac_idm", "sac_idm_aux", "rad", "rad_avg", "rad_idm"}));
-  const auto expect = [](const std::string& name, const std::string& augmentation, const std::string& relabeler) {
+TEST(MethodSpecs, TheShippedPresets) {
+  const auto expect = [](const std::string& name, const std::string& augmentation, const std::string& relabeler,
+                         const std::string& agent = "sac") {
     const MethodSpec& s = find_method(name);
-    EXPECT_EQ(s.agent, "sac") << name;
+    EXPECT_EQ(s.agent, agent) << name;
     EXPECT_EQ(s.augmentation, augmentation) << name;
     EXPECT_EQ(s.relabeler, relabeler) << name;
     EXPECT_EQ(s.extra_updates, 1) << name;
@@ -30,21 +33,30 @@ TEST(MethodSpecs, TheSevenPresets) {
   expect("rad", "random_crop", "none");
   expect("rad_avg", "random_crop", "average");
   expect("rad_idm", "random_crop", "idm");
-  EXPECT_THROW(find_method("drq"), UsageError);
-  EXPECT_EQ(agent_names(), std::vector<std::string>{"sac"});
+  expect("sac_avg_aux", "center_crop", "average_aux");
+  expect("drq", "random_shift", "none", "drq");
+  expect("drq_idm", "random_shift", "idm", "drq");
+  // The paper's legend order leads the listing.
+  const std::vector<std::string> names = method_names();
+  EXPECT_EQ(std::vector<std::string>(names.begin(), names.begin() + 4),
+            (std::vector<std::string>{"sac", "sac_avg", "sac_idm", "sac_idm_aux"}));
+  EXPECT_LT(method_order("sac_idm"), method_order("rad"));
+  EXPECT_THROW(find_method("no_such_method"), UsageError);
+  const std::vector<std::string> agents = agent_names();
+  for (const char* agent : {"sac", "drq"}) EXPECT_NE(std::find(agents.begin(), agents.end(), agent), agents.end()) << agent;
 }
 
-// One agent step as the trainer runs it (agents/method.h).
+// One agent step as the trainer runs it (agents/api/method.h).
 void agent_step(Method& method, std::int64_t index) {
   const AgentContext& c = dynamic_cast<SacAgent&>(*method.agent).context();
   const Metrics full = method.agent->update(testing::random_batch(c, 6, 10 + index), index);
   EXPECT_TRUE(full.count("critic_loss"));
-  EXPECT_EQ(full.count("idm_loss") > 0, method.relabeler->needs_inverse_dynamics());
+  EXPECT_EQ(full.count("idm_loss") > 0, method.relabeler->needs().inverse_dynamics);
   for (int m = 0; m < method.spec.extra_updates; ++m) {
-    if (method.relabeler->uses_skipped_frames()) {
+    if (method.relabeler->needs().skipped_frames) {
       TransitionBatch d2 = testing::random_batch(c, 6, 20 + index, true);
       d2.actions.clear();
-      EXPECT_TRUE(method.relabeler->update_critic_on_skipped(d2, *method.agent).count("critic_loss"));
+      EXPECT_TRUE(method.relabeler->update_critic_on_skipped(d2).count("critic_loss"));
       EXPECT_EQ(d2.actions.size(), static_cast<std::size_t>(6 * c.action_dim));
     } else {
       EXPECT_TRUE(method.agent->update_critic(testing::random_batch(c, 6, 30 + index)).count("critic_loss"));
@@ -58,9 +70,9 @@ TEST(MakeMethod, EveryMethodBuildsAndRunsAnAgentStep) {
     Method method = make_method(name, testing::small_pixel_context("ignored"), kSmall);
     auto& agent = dynamic_cast<SacAgent&>(*method.agent);
     EXPECT_EQ(agent.augmentation()->name(), method.spec.augmentation);
-    EXPECT_EQ(agent.has_inverse_dynamics(), method.relabeler->needs_inverse_dynamics());
-    if (method.relabeler->needs_inverse_dynamics()) {
-      for (int i = 0; i < 2; ++i) method.relabeler->fit(testing::random_batch(agent.context(), 6, 40 + i), agent);  // pre-training
+    EXPECT_EQ(agent.has_inverse_dynamics(), method.relabeler->needs().inverse_dynamics);
+    if (method.relabeler->needs().inverse_dynamics) {
+      for (int i = 0; i < 2; ++i) method.relabeler->fit(testing::random_batch(agent.context(), 6, 40 + i));  // pre-training
     }
     agent_step(method, 0);
     agent_step(method, 1);
@@ -112,15 +124,45 @@ TEST(MakeMethod, SharedForwardMatchesSequentialToFirstOrder) {
 }
 
 TEST(MakeMethod, RefusesUnknownNamesAndKeys) {
-  EXPECT_THROW(make_method("sac_oracle", testing::small_pixel_context()), UsageError);
+  EXPECT_THROW(make_method("sac_nonexistent", testing::small_pixel_context()), UsageError);
   EXPECT_THROW(make_method("sac", testing::small_pixel_context(), {{"learning_rate", "1"}}), UsageError);
   MethodSpec spec = find_method("sac");
   spec.augmentation = "mixup";
   EXPECT_THROW(make_method(spec, testing::small_pixel_context()), UsageError);
   spec = find_method("sac");
   spec.augmentation = "random_shift";  // any augmentation by name, beyond the presets
-  Method shifted = make_method(spec, testing::small_pixel_context(), kSmall);
+  MethodSettings small;
+  small.agent = kSmall;
+  Method shifted = make_method(spec, testing::small_pixel_context(), small);
   EXPECT_EQ(dynamic_cast<SacAgent&>(*shifted.agent).augmentation()->name(), "random_shift");
+}
+
+TEST(MakeMethod, AWrongAgentRelabelerPairingFailsWhenTheMethodIsBuilt) {
+  // An agent that cannot carry an IDM, paired with a relabeler that needs one.
+  struct NoIdmAgent : Agent {
+    std::vector<double> act(const Observation&, ActMode) override { return {0.0}; }
+    Metrics update(const TransitionBatch&, std::int64_t) override { return {}; }
+    Metrics update_critic(const TransitionBatch&) override { return {}; }
+    std::vector<std::string> metric_names() const override { return {}; }
+    std::vector<std::string> critic_metric_names() const override { return {}; }
+    void save(const std::string&) const override {}
+    void load(const std::string&) override {}
+  };
+  static const AgentRegistration registration{
+      "no_idm_agent", [] { return std::vector<SettingDescription>{}; },
+      [](const AgentContext&, const AgentBuildOptions&) { return std::make_unique<NoIdmAgent>(); }};
+  MethodSpec spec = find_method("sac_idm");
+  spec.agent = "no_idm_agent";
+  try {
+    make_method(spec, testing::state_context(3, 1));
+    FAIL() << "built";
+  } catch (const UsageError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("'idm'"), std::string::npos) << message;
+    EXPECT_NE(message.find("'no_idm_agent'"), std::string::npos) << message;
+  }
+  spec.relabeler = "average";  // needs nothing of the agent
+  EXPECT_NO_THROW(make_method(spec, testing::state_context(3, 1)));
 }
 
 }  // namespace

@@ -4,10 +4,10 @@
 
 #include <torch/torch.h>
 
-#include "agents/conv_trunk.h"
-#include "agents/encoder.h"
-#include "agents/inverse_dynamics_model.h"
-#include "agents/weight_init.h"
+#include "agents/nn/conv_trunk.h"
+#include "agents/nn/encoder.h"
+#include "agents/nn/inverse_dynamics_model.h"
+#include "agents/nn/weight_init.h"
 
 namespace skipframe {
 namespace {

@@ -1,10 +1,10 @@
-// profile_operators (agents/operator_profile.h) on work whose operators are known.
+// profile_operators (agents/nn/operator_profile.h) on work whose operators are known.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
 #include <map>
 
-#include "agents/operator_profile.h"
+#include "agents/nn/operator_profile.h"
 
 namespace skipframe {
 namespace {

@@ -1,11 +1,14 @@
 // Relabelers: the window average reproduces ((K - l) a_t + l a_{t+K}) / K exactly; `none` never
-// labels; the idm relabelers reach the agent's IDM and refuse agents without one.
+// labels; each declares what it needs; the idm relabelers are bound to the agent's IDM and refuse,
+// when bound, an agent without one, naming both.
 #include <gtest/gtest.h>
 
 #include "agent_test_helpers.h"
-#include "agents/average_relabeler.h"
-#include "agents/relabeler_registry.h"
-#include "core/errors.h"
+#include "agents/relabelers/average_relabeler.h"
+#include "agents/api/relabeler_registry.h"
+
+#include <algorithm>
+#include "core/util/errors.h"
 
 namespace skipframe {
 namespace {
@@ -27,9 +30,10 @@ TEST(AverageRelabeler, ReproducesTheWindowFormulaExactly) {
         b.window_second_actions.push_back(unit(rng));
       }
     }
-    AverageRelabeler relabeler;
+    AverageRelabeler relabeler(false);
     SacAgent unused(testing::state_context(2, 3), testing::small_config());
-    relabeler.relabel(b, unused);
+    relabeler.bind(unused, "sac");
+    relabeler.label(b);
     ASSERT_EQ(b.actions.size(), b.window_first_actions.size());
     for (int i = 0; i < b.batch_size; ++i) {
       for (int j = 0; j < b.action_dim; ++j) {
@@ -46,33 +50,53 @@ TEST(AverageRelabeler, ReproducesTheWindowFormulaExactly) {
 
 TEST(AverageRelabeler, RefusesBatchesWithoutWindows) {
   TransitionBatch d1 = testing::random_batch(testing::state_context(2, 1), 4, 1);
-  EXPECT_THROW(fill_window_average_actions(d1), std::invalid_argument);
+  AverageRelabeler relabeler(false);
+  EXPECT_THROW(relabeler.label(d1), std::invalid_argument);
 }
 
-TEST(Relabelers, RegistryNamesAndRoles) {
-  EXPECT_EQ(relabeler_names(), (std::vector<std::string>{"none", "average", "idm", "idm_aux"}));
+TEST(Relabelers, TheBuiltInsAreRegisteredWithTheirNeeds) {
+  const std::vector<std::string> names = relabeler_names();
+  for (const char* name : {"none", "average", "average_aux", "idm", "idm_aux"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
+  }
   const auto none = make_relabeler("none");
   const auto average = make_relabeler("average");
   const auto idm = make_relabeler("idm");
   const auto aux = make_relabeler("idm_aux");
-  EXPECT_FALSE(none->uses_skipped_frames());
-  EXPECT_TRUE(average->uses_skipped_frames());
-  EXPECT_TRUE(idm->uses_skipped_frames());
-  EXPECT_FALSE(aux->uses_skipped_frames());
-  EXPECT_FALSE(none->needs_inverse_dynamics() || average->needs_inverse_dynamics());
-  EXPECT_TRUE(idm->needs_inverse_dynamics() && aux->needs_inverse_dynamics());
+  EXPECT_FALSE(none->needs().skipped_frames);
+  EXPECT_TRUE(average->needs().skipped_frames);
+  EXPECT_TRUE(idm->needs().skipped_frames);
+  EXPECT_FALSE(aux->needs().skipped_frames);
+  EXPECT_FALSE(none->needs().inverse_dynamics || average->needs().inverse_dynamics);
+  EXPECT_TRUE(idm->needs().inverse_dynamics && aux->needs().inverse_dynamics);
+  EXPECT_TRUE(make_relabeler("average_aux")->needs().inverse_dynamics);
   EXPECT_EQ(aux->name(), "idm_aux");
-  EXPECT_THROW(make_relabeler("oracle"), UsageError);
-
-  SacAgent plain(testing::state_context(3, 1), testing::small_config(false));
-  TransitionBatch d2 = testing::random_batch(plain.context(), 4, 1, true);
-  EXPECT_THROW(none->relabel(d2, plain), std::logic_error);
   try {
-    idm->relabel(d2, plain);
+    make_relabeler("idn");
     FAIL();
   } catch (const UsageError& e) {
-    EXPECT_NE(std::string(e.what()).find("'idm'"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("did you mean 'idm'"), std::string::npos) << e.what();
   }
+}
+
+TEST(Relabelers, BindingRefusesAnAgentWithoutWhatTheRelabelerNeeds) {
+  SacAgent plain(testing::state_context(3, 1), testing::small_config(false));
+  TransitionBatch d2 = testing::random_batch(plain.context(), 4, 1, true);
+  const auto none = make_relabeler("none");
+  none->bind(plain, "sac");
+  EXPECT_THROW(none->label(d2), std::logic_error);
+  for (const char* name : {"idm", "idm_aux", "average_aux"}) {
+    try {
+      make_relabeler(name)->bind(plain, "plain_sac");
+      FAIL() << name;
+    } catch (const UsageError& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find(std::string("'") + name + "'"), std::string::npos) << message;
+      EXPECT_NE(message.find("'plain_sac'"), std::string::npos) << message;
+    }
+  }
+  // Used before bind(): a programming error, not a user's.
+  EXPECT_THROW(make_relabeler("idm")->label(d2), std::logic_error);
 }
 
 TEST(Relabelers, IdmFitTrainsTheIdmAndTheEncoderOnly) {
@@ -81,7 +105,9 @@ TEST(Relabelers, IdmFitTrainsTheIdmAndTheEncoderOnly) {
   const auto idm = testing::snapshot(*agent.inverse_dynamics());
   const auto critic = testing::snapshot(agent.critic());
   const auto actor = testing::snapshot(agent.actor());
-  const Metrics m = make_relabeler("idm")->fit(d1, agent);
+  const auto relabeler = make_relabeler("idm");
+  relabeler->bind(agent, "sac");
+  const Metrics m = relabeler->fit(d1);
   EXPECT_TRUE(m.count("idm_loss"));
   EXPECT_EQ(testing::changed(idm, *agent.inverse_dynamics()).size(), idm.size());
   for (const std::string& name : testing::changed(critic, agent.critic())) {

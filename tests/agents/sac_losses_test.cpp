@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "agent_test_helpers.h"
-#include "agents/sac_losses.h"
-#include "agents/tanh_gaussian.h"
+#include "agents/sac/sac_losses.h"
+#include "agents/nn/tanh_gaussian.h"
 
 namespace skipframe {
 namespace {

@@ -5,11 +5,11 @@
 
 #include <functional>
 
-#include "agents/agent_registry.h"
-#include "agents/sac_config.h"
-#include "agents/torch_runtime.h"
-#include "core/config.h"
-#include "core/errors.h"
+#include "agents/api/agent_registry.h"
+#include "agents/sac/sac_config.h"
+#include "agents/nn/torch_runtime.h"
+#include "core/util/config.h"
+#include "core/util/errors.h"
 
 namespace skipframe {
 namespace {

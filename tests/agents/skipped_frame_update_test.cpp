@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "agent_test_helpers.h"
-#include "agents/idm_relabeler.h"
-#include "agents/inverse_dynamics_agent.h"
+#include "agents/relabelers/idm_relabeler.h"
+#include "agents/api/inverse_dynamics_agent.h"
 
 namespace skipframe {
 namespace {
@@ -55,8 +55,9 @@ void expect_fused_equals_unfused(const AgentContext& context) {
   TransitionBatch b = a;
   a.actions.assign(a.actions.size(), 9.0f);  // must be overwritten
   IdmRelabeler relabeler(true);
-  relabeler.update_critic_on_skipped(a, fused);  // the fused path
-  inverse_dynamics_of(unfused, "idm").infer_pseudo_actions(b);
+  relabeler.bind(fused, "sac");
+  relabeler.update_critic_on_skipped(a);  // the fused path
+  inverse_dynamics_of(unfused, "idm", "sac").infer_pseudo_actions(b);
   unfused.update_critic(b);
   ASSERT_EQ(a.actions.size(), b.actions.size());
   for (std::size_t i = 0; i < a.actions.size(); ++i) {
@@ -80,8 +81,8 @@ TEST(SkippedFrameUpdate, PseudoActionsCarryNoGradientAndComeFromCenterCrops) {
   SacAgent rad(testing::small_pixel_context("random_crop"), config);
   SacAgent sac(testing::small_pixel_context("center_crop"), config);
   TransitionBatch x = testing::random_batch(rad.context(), 6, 8, true), y = x;
-  inverse_dynamics_of(rad, "idm").infer_pseudo_actions(x);
-  inverse_dynamics_of(sac, "idm").infer_pseudo_actions(y);
+  inverse_dynamics_of(rad, "idm", "sac").infer_pseudo_actions(x);
+  inverse_dynamics_of(sac, "idm", "sac").infer_pseudo_actions(y);
   for (std::size_t i = 0; i < x.actions.size(); ++i) EXPECT_FLOAT_EQ(x.actions[i], y.actions[i]);
 }
 

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "agent_test_helpers.h"
-#include "agents/soft_update.h"
+#include "agents/nn/soft_update.h"
 
 namespace skipframe {
 namespace {

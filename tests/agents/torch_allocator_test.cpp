@@ -1,4 +1,4 @@
-// The CPU allocator LibTorch uses in every skipframe program (agents/torch_allocator.h): aligned
+// The CPU allocator LibTorch uses in every skipframe program (agents/nn/torch_allocator.h): aligned
 // as LibTorch's own, and reusing a freed buffer for the next request of the same size, which
 // glibc's posix_memalign does not do for large buffers.
 #include <gtest/gtest.h>
@@ -7,7 +7,7 @@
 
 #include <cstdint>
 
-#include "agents/torch_allocator.h"
+#include "agents/nn/torch_allocator.h"
 
 namespace skipframe {
 namespace {

@@ -1,7 +1,7 @@
 // The analytic cost model of `bench update` against an independent count by hand.
 #include <gtest/gtest.h>
 
-#include "agents/update_cost.h"
+#include "agents/sac/update_cost.h"
 
 namespace skipframe {
 namespace {

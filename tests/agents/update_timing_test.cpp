@@ -9,11 +9,11 @@
 #include <cstdlib>
 
 #include "agent_test_helpers.h"
-#include "agents/idm_relabeler.h"
-#include "agents/conv_trunk.h"
-#include "agents/method.h"
-#include "agents/sac_agent.h"
-#include "agents/update_cost.h"
+#include "agents/relabelers/idm_relabeler.h"
+#include "agents/nn/conv_trunk.h"
+#include "agents/api/method.h"
+#include "agents/sac/sac_agent.h"
+#include "agents/sac/update_cost.h"
 #include "augment/augmentation.h"
 
 namespace skipframe {
@@ -96,8 +96,8 @@ TEST(DISABLED_Timing, PixelCriticUpdateAndAgentSteps) {
     const double idm_step = best_seconds(3, [&] {
       idm.agent->update(d1, index);
       idm.agent->update(d1, index + 1);
-      idm.relabeler->update_critic_on_skipped(d2, *idm.agent);
-      idm.relabeler->update_critic_on_skipped(d2, *idm.agent);
+      idm.relabeler->update_critic_on_skipped(d2);
+      idm.relabeler->update_critic_on_skipped(d2);
       index += 2;
     }) / 2;
     std::printf("sac_idm agent step, idm_update=%s: %.0f ms = %.2fx sac\n", mode.c_str(), idm_step * 1e3,

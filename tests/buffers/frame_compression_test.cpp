@@ -8,7 +8,7 @@
 #include "buffers/frame_codec.h"
 #include "buffers/frame_store.h"
 #include "buffers/replay_store.h"
-#include "core/errors.h"
+#include "core/util/errors.h"
 #include "envs/dmc_env.h"
 #include "envs/random_actions.h"
 #include "replay_fixtures.h"

@@ -5,7 +5,7 @@
 #include <random>
 
 #include "buffers/replay_store.h"
-#include "core/errors.h"
+#include "core/util/errors.h"
 #include "replay_fixtures.h"
 
 namespace skipframe {

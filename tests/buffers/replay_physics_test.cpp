@@ -6,7 +6,7 @@
 #include <filesystem>
 
 #include "buffers/replay_store.h"
-#include "core/errors.h"
+#include "core/util/errors.h"
 #include "tests/buffers/replay_fixtures.h"
 
 namespace skipframe {

@@ -5,7 +5,7 @@
 
 #include <filesystem>
 
-#include "core/config.h"
+#include "core/util/config.h"
 #include "program_runner.h"
 
 namespace skipframe {

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "core/png_image.h"
+#include "core/util/png_image.h"
 #include "envs/task_registry.h"
 #include "tests/cli/program_runner.h"
 

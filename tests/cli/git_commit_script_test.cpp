@@ -9,8 +9,8 @@
 #include <thread>
 #include <vector>
 
-#include "core/run_program.h"
-#include "core/text_file.h"
+#include "core/util/run_program.h"
+#include "core/util/text_file.h"
 #include "tests/cli/program_runner.h"
 
 namespace skipframe {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "core/png_image.h"
+#include "core/util/png_image.h"
 #include "tests/cli/program_runner.h"
 #include "tests/run_directory_writer.h"
 

@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "core/machine_description.h"
+#include "core/util/machine_description.h"
 #include "core/trainer/checkpoint.h"
 #include "tests/cli/program_runner.h"
 

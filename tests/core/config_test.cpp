@@ -1,11 +1,11 @@
-#include "core/config.h"
+#include "core/util/config.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
-#include "core/errors.h"
+#include "core/util/errors.h"
 
 namespace skipframe {
 namespace {

@@ -1,11 +1,11 @@
-#include "core/csv_log.h"
+#include "core/util/csv_log.h"
 
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <sstream>
 
-#include "core/errors.h"
+#include "core/util/errors.h"
 
 namespace skipframe {
 namespace {

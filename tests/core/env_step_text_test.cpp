@@ -1,9 +1,9 @@
 // Env-step counts on the command line (--at, --max-env-steps) and in table headers.
-#include "core/env_step_text.h"
+#include "core/util/env_step_text.h"
 
 #include <gtest/gtest.h>
 
-#include "core/errors.h"
+#include "core/util/errors.h"
 
 namespace skipframe {
 namespace {

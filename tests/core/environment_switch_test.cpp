@@ -1,4 +1,4 @@
-#include "core/environment_switch.h"
+#include "core/util/environment_switch.h"
 
 #include <gtest/gtest.h>
 

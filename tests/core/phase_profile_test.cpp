@@ -1,4 +1,4 @@
-#include "core/phase_profile.h"
+#include "core/util/phase_profile.h"
 
 #include <gtest/gtest.h>
 

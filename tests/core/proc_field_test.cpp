@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "core/machine_description.h"
-#include "core/proc_field.h"
+#include "core/util/machine_description.h"
+#include "core/util/proc_field.h"
 
 namespace skipframe {
 namespace {

@@ -1,5 +1,5 @@
 // The rate a run's ETA comes from: the learning phase's own once it has begun.
-#include "core/progress_rate.h"
+#include "core/util/progress_rate.h"
 
 #include <gtest/gtest.h>
 

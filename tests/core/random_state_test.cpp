@@ -1,4 +1,4 @@
-#include "core/random_state.h"
+#include "core/util/random_state.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // Aligned text and Markdown tables.
-#include "core/text_table.h"
+#include "core/util/text_table.h"
 
 #include <gtest/gtest.h>
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "core/errors.h"
+#include "core/util/errors.h"
 #include "envs/dmc_env.h"
 
 namespace skipframe {

@@ -1,5 +1,5 @@
 // cheetah-run against dm_control 1.0.7 (suite/cheetah.py, cheetah.xml; facts in
-// shared/reference/dmc_tasks.md §3.1): spec, model, reset draws and settling, observation
+// docs/tasks.md, "cheetah-run"): spec, model, reset draws and settling, observation
 // layout and the reward's closed form clip(speed / 10, 0, 1).
 #include <gtest/gtest.h>
 
@@ -98,7 +98,7 @@ TEST(CheetahRun, ModelMatchesCheetahXml) {
     EXPECT_EQ(m->actuator_gear[6 * motor], leg.gear);
     EXPECT_TRUE(m->actuator_ctrllimited[motor]);
   }
-  // The radian values quoted in dmc_tasks.md.
+  // The radian values quoted in docs/tasks.md.
   EXPECT_NEAR(m->jnt_range[2 * physics.joint_id("bfoot")], -4.01426, 1e-5);
   EXPECT_NEAR(m->jnt_range[2 * physics.joint_id("fthigh") + 1], 0.00698132, 1e-8);
   // Sensor: subtree linear velocity of the torso, the reward's speed.

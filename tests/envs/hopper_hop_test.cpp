@@ -1,5 +1,5 @@
 // hopper-hop against dm_control 1.0.7 (suite/hopper.py, hopper.xml; facts in
-// shared/reference/dmc_tasks.md §3.5): spec, model, the randomizer's draw order, observation
+// docs/tasks.md, "hopper-hop"): spec, model, the randomizer's draw order, observation
 // layout (including log1p touch) and reward = standing indicator * clip(speed / 2, 0, 1).
 #include <gtest/gtest.h>
 

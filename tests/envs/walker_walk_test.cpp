@@ -1,5 +1,5 @@
 // walker-walk against dm_control 1.0.7 (suite/walker.py, walker.xml; facts in
-// shared/reference/dmc_tasks.md §3.6): spec, model, the randomizer's draw order, observation
+// docs/tasks.md, "walker-walk"): spec, model, the randomizer's draw order, observation
 // layout and reward = (3 standing + upright) / 4 * (5 move + 1) / 6.
 #include <gtest/gtest.h>
 

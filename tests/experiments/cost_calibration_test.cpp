@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "experiments/cost_calibration.h"
+#include "experiments/sweep/cost_calibration.h"
 
 namespace skipframe {
 namespace {

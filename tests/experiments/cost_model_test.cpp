@@ -6,10 +6,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/errors.h"
-#include "experiments/cost_model.h"
-#include "experiments/preset.h"
-#include "experiments/run_plan.h"
+#include "core/util/errors.h"
+#include "experiments/sweep/cost_model.h"
+#include "experiments/sweep/preset.h"
+#include "experiments/sweep/run_plan.h"
 
 namespace skipframe {
 namespace {

@@ -7,10 +7,10 @@
 #include <map>
 #include <set>
 
-#include "core/errors.h"
-#include "experiments/cost_model.h"
-#include "experiments/preset.h"
-#include "experiments/run_plan.h"
+#include "core/util/errors.h"
+#include "experiments/sweep/cost_model.h"
+#include "experiments/sweep/preset.h"
+#include "experiments/sweep/run_plan.h"
 
 namespace skipframe {
 namespace {
@@ -37,6 +37,7 @@ TEST(PresetCatalog, EveryPresetExpandsToItsExpectedRunsAndEveryRunPrepares) {
       {"fig9", 3 * 1 * 4 * 5},           // M = 1..4
       {"paper-code", 4 * 3 * 5},         // Exp1's four tasks
       {"paper-code-fig7", 3 * 2 * 3 * 5},
+      {"paper-lr-states", 2 * 3 * 5},     // cartpole and cheetah, fig4's methods
       {"pixels-cartpole", 1 * 3 * 3},   // fig4's methods from pixels on cartpole, 3 seeds
       {"pixels-cartpole-b32", 1 * 3 * 3},  // the same runs at batch 32
       {"smoke", 2 * 7 * 2},              // every method, two tasks, pixels and states, one seed
@@ -141,7 +142,7 @@ TEST(PresetCatalog, PaperCodeReadingDiffersWhereTheReferenceCodeDid) {
   EXPECT_EQ(duplo.prepared.settings.augmentation, "random_crop");
   EXPECT_DOUBLE_EQ(agent_double(duplo, "encoder_tau"), 0.01);
   EXPECT_EQ(duplo.prepared.settings.env_steps, 400000);
-  EXPECT_EQ(find_run(runs, "cheetah-run__sac_idm__s1").prepared.settings.augmentation, "");
+  EXPECT_EQ(find_run(runs, "cheetah-run__sac_idm__s1").prepared.settings.augmentation, "center_crop");
 
   const std::vector<PlannedRun> k = plan_runs(load_preset("paper-code-fig7").runs, nullptr);
   EXPECT_DOUBLE_EQ(agent_double(find_run(k, "cartpole-swingup__sac__K_2__s1"), "critic_lr"), 1e-4);

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "experiments/sweep_plan.h"
+#include "experiments/sweep/sweep_plan.h"
 
 namespace skipframe {
 namespace {

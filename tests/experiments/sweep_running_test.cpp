@@ -12,9 +12,9 @@
 #include <optional>
 #include <thread>
 
-#include "core/errors.h"
+#include "core/util/errors.h"
 #include "core/trainer/checkpoint.h"
-#include "experiments/sweep_plan.h"
+#include "experiments/sweep/sweep_plan.h"
 
 namespace skipframe {
 namespace {

@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+
+#include "core/util/state_archive.h"
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -20,9 +22,9 @@
 #include <random>
 #include <thread>
 
-#include "core/errors.h"
+#include "core/util/errors.h"
 #include "core/trainer/checkpoint.h"
-#include "experiments/training_run.h"
+#include "experiments/run/training_run.h"
 #include "tests/training/run_fixtures.h"
 
 namespace skipframe {
@@ -267,6 +269,24 @@ TEST(CheckpointResume, PixelRunKilledAtRandomPointsEndsLikeTheUninterruptedRun) 
   check_killed_and_resumed("kill_pixels", pixel_run(), 2, 12);
 }
 
+// The oracle's stored labels travel in replay.bin and its running scale in trainer.bin: after
+// SIGKILLs the resumed run labels, and so trains, exactly as the uninterrupted one.
+TEST(CheckpointResume, OracleStateRunKilledAtRandomPointsEndsLikeTheUninterruptedRun) {
+  Config config = state_run();
+  config.set_string("run.method", "sac_oracle");
+  check_killed_and_resumed("kill_oracle", config, 3, 16);
+}
+
+// DrQ's extra augmentation draws per update and cutout's boxes: both generators travel with the
+// checkpoint, so the resumed run draws what the uninterrupted one did.
+TEST(CheckpointResume, DrqWithCutoutPixelRunKilledAtRandomPointsEndsLikeTheUninterruptedRun) {
+  Config config = pixel_run();
+  config.set_string("run.method", "drq_idm");
+  config.set_string("method.augmentation", "cutout");
+  config.set_int("augment.max_size", 12);
+  check_killed_and_resumed("kill_drq_cutout", config, 2, 15);
+}
+
 // Checkpoints by wall time only (none by env steps): they land wherever the clock says, and a kill
 // after any of them resumes to the uninterrupted run's logs.
 Config timed_checkpoint_run() {
@@ -503,12 +523,14 @@ TEST_F(FinishedStateRun, CheckpointOlderThanATrainerSettingIsRefusedWhenAnotherS
 TEST_F(FinishedStateRun, CheckpointWhoseObservationDisagreesWithItsEpisodeIsRefused) {
   const fs::path copy = unfinished_copy("bad_observation");
   const fs::path state = copy / "checkpoint" / "trainer.bin";
-  // trainer.bin ends with the observation stack; the last float is the newest frame's last value.
-  std::fstream file(state, std::ios::in | std::ios::out | std::ios::binary);
-  file.seekp(-static_cast<std::streamoff>(sizeof(float)), std::ios::end);
-  const float nan = std::nanf("");
-  file.write(reinterpret_cast<const char*>(&nan), sizeof(float));
-  file.close();
+  // The newest frame's last value of the saved observation stack, rewritten whole (the archive's
+  // hash would refuse a flipped byte before the observation is compared).
+  const StateArchiveReader saved(state);
+  std::vector<float> observation = saved.get_floats("episode.observation.states");
+  observation.back() = std::nanf("");
+  StateArchiveWriter rewritten(saved);
+  rewritten.put_floats("episode.observation.states", observation);
+  rewritten.write(state);
   relist_checkpoint_file(copy, "trainer.bin");
   expect_refused_in_process(copy, "trainer.bin is corrupt: its observation value");
 }

@@ -6,7 +6,7 @@
 // 606 at 16,000) where it had by 12,000 on an AVX2 one.
 #include <gtest/gtest.h>
 
-#include "experiments/training_run.h"
+#include "experiments/run/training_run.h"
 #include "tests/training/run_fixtures.h"
 
 namespace skipframe {

@@ -12,9 +12,9 @@
 
 #include <cmath>
 
-#include "agents/agent_registry.h"
-#include "core/csv_table.h"
-#include "experiments/training_run.h"
+#include "agents/api/agent_registry.h"
+#include "core/util/csv_table.h"
+#include "experiments/run/training_run.h"
 #include "run_fixtures.h"
 
 namespace skipframe {
@@ -100,6 +100,9 @@ class TinyActorCritic : public Agent {
     ++critic_updates;
     return {{"critic_loss", loss.item<double>()}};
   }
+
+  std::vector<std::string> metric_names() const override { return {"critic_loss", "actor_loss"}; }
+  std::vector<std::string> critic_metric_names() const override { return {"critic_loss"}; }
 
   void save(const std::string& path) const override {
     torch::serialize::OutputArchive archive;
@@ -190,7 +193,7 @@ TEST(NewAgent, IsListedWithItsSettings) {
   const std::vector<SettingDescription> keys = agent_settings("tiny_actor_critic");
   ASSERT_EQ(keys.size(), 5u);
   EXPECT_EQ(keys[0].key, "hidden_dim");
-  EXPECT_THROW(register_agent("tiny_actor_critic", [] { return tiny_settings().describe(); }, nullptr), UsageError);
+  EXPECT_THROW(AgentRegistration("tiny_actor_critic", [] { return tiny_settings().describe(); }, nullptr), UsageError);
 }
 
 TEST(NewAgent, TrainsThroughTheSameTrainer) {
@@ -219,8 +222,9 @@ TEST(NewAgent, TrainsThroughTheSameTrainer) {
   for (const std::string metric : {"critic_loss", "actor_loss"}) {
     for (const double value : column_values(train, metric)) EXPECT_TRUE(std::isfinite(value)) << metric;
   }
-  // SAC's own metrics are not this agent's: they stay empty.
-  for (const double value : column_values(train, "alpha")) EXPECT_TRUE(std::isnan(value));
+  // The columns are this agent's metrics, not SAC's.
+  EXPECT_FALSE(train.find_column("alpha").has_value());
+  for (const double value : column_values(train, "extra_critic_loss")) EXPECT_TRUE(std::isfinite(value));
   EXPECT_TRUE(std::filesystem::exists(dir / "summary.json"));
   const std::string config_text = testing::slurp(dir / "config.toml");
   EXPECT_NE(config_text.find("tiny_actor_critic"), std::string::npos);

@@ -10,14 +10,14 @@
 #include <string>
 
 #include "buffers/replay_store.h"
-#include "core/errors.h"
+#include "core/util/errors.h"
 #include "core/trainer/pseudo_action_probe.h"
-#include "core/random_state.h"
+#include "core/util/random_state.h"
 #include "core/trainer/trainer_settings.h"
 #include "envs/action_repeat.h"
 #include "envs/dmc_env.h"
 #include "envs/random_actions.h"
-#include "experiments/training_run.h"
+#include "experiments/run/training_run.h"
 #include "tests/training/run_fixtures.h"
 
 namespace skipframe {
@@ -32,6 +32,8 @@ class ModelFreeAgent : public Agent {
   std::vector<double> act(const Observation&, ActMode) override { return {}; }
   Metrics update(const TransitionBatch&, std::int64_t) override { return {}; }
   Metrics update_critic(const TransitionBatch&) override { return {}; }
+  std::vector<std::string> metric_names() const override { return {}; }
+  std::vector<std::string> critic_metric_names() const override { return {}; }
   void save(const std::string&) const override {}
   void load(const std::string&) override {}
 };

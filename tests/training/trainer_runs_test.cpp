@@ -2,12 +2,14 @@
 // reproduce, and bad settings are refused before a directory is touched.
 #include <gtest/gtest.h>
 
+#include "agents/api/relabeler_registry.h"
+
 #include <nlohmann/json.hpp>
 
-#include "agents/method_spec.h"
-#include "core/errors.h"
-#include "core/machine_description.h"
-#include "experiments/training_run.h"
+#include "agents/api/method_spec.h"
+#include "core/util/errors.h"
+#include "core/util/machine_description.h"
+#include "experiments/run/training_run.h"
 #include "tests/training/run_fixtures.h"
 
 namespace skipframe {
@@ -51,11 +53,15 @@ TEST_P(EveryMethod, ShortPixelRunWritesValidLogs) {
   const auto& last = train.back();
   EXPECT_NE(last[column("critic_loss")], "nan");
   const MethodSpec& spec = find_method(GetParam());
-  const bool uses_d2 = spec.relabeler == "average" || spec.relabeler == "idm";
-  EXPECT_EQ(std::stod(last[column("d2_size")]) > 0, uses_d2);
-  EXPECT_EQ(last[column("pseudo_action_distance")] != "nan", uses_d2);
-  const bool has_idm = spec.relabeler == "idm" || spec.relabeler == "idm_aux";
-  EXPECT_EQ(last[column("idm_loss")] != "nan", has_idm);
+  const RelabelerNeeds needs = relabeler_needs(spec.relabeler);
+  EXPECT_EQ(std::stod(last[column("d2_size")]) > 0, needs.skipped_frames);
+  // Columns come from what the agent and relabeler declare, and every declared one is filled.
+  const auto relabeler_metrics = make_relabeler(spec.relabeler)->metric_names();
+  for (const std::string& metric : relabeler_metrics) EXPECT_NE(last[column(metric)], "nan") << metric;
+  EXPECT_EQ(column("pseudo_action_distance") < header.size(), spec.relabeler == "idm" || spec.relabeler == "oracle");
+  EXPECT_EQ(column("idm_loss") < header.size(), needs.inverse_dynamics);
+  if (needs.inverse_dynamics) EXPECT_NE(last[column("idm_loss")], "nan");
+  EXPECT_NE(last[column("extra_critic_loss")], "nan");
 
   // timing.csv: one row per train.csv row, the interval's seconds by phase (core/trainer/phase_times.h).
   const auto timing = read_csv(dir / "timing.csv");
@@ -83,7 +89,7 @@ TEST_P(EveryMethod, ShortPixelRunWritesValidLogs) {
     EXPECT_EQ(seconds(row, "idm_pretrain_s"), 0.0) << "row " << row;
   }
   // The IDM is pre-trained when the seed steps end, inside the row that spans env step 128.
-  EXPECT_EQ(seconds(2, "idm_pretrain_s") > 0.0, has_idm);
+  EXPECT_EQ(seconds(2, "idm_pretrain_s") > 0.0, needs.inverse_dynamics);
   EXPECT_EQ(seconds(1, "idm_pretrain_s"), 0.0);
 
   const auto summary_json = nlohmann::json::parse(slurp(dir / "summary.json"));

@@ -1,0 +1,117 @@
+// `skipframe plot DIR... --out FILE.png [--reference CSV ...] [--title T] [--max-env-steps N]
+// [--keep-script] [--preset P]`: learning curves of the runs under DIR..., one panel per task, mean ±
+// 1 std over seeds, with peers' published curves overlaid. With --preset, the preset's figure: only
+// the runs of that preset (task, method and variant), one line per method and variant (fig7-9's
+// variants get their own lines), titled with its description, by default into DIR/<preset>.png.
+// With --probe state_error|pixel_error, the pseudo-action probe's trend instead (probe_report.h).
+#include <fmt/format.h>
+
+#include "core/util/env_step_text.h"
+#include "core/util/errors.h"
+#include "experiments/report/learning_curve_plot.h"
+#include "experiments/report/reference_curves.h"
+#include "experiments/report/run_results.h"
+#include "experiments/cli/commands.h"
+#include "experiments/sweep/preset.h"
+#include "experiments/report/probe_report.h"
+
+#include <set>
+#include <tuple>
+
+namespace skipframe {
+namespace {
+
+struct PlotArgs {
+  std::vector<std::string> paths;
+  std::string out;
+  std::vector<std::string> references;
+  std::string title;
+  std::string max_env_steps;
+  bool keep_script = false;
+  std::string preset;
+  std::string probe;  // empty: returns; state_error | pixel_error: the probe's trend
+};
+
+// The runs of `preset`'s grid: a sweep folder may also hold runs of other presets or by hand.
+std::vector<RunResult> runs_of_preset(const std::vector<RunResult>& runs, const Preset& preset) {
+  std::set<std::tuple<std::string, std::string, std::string>> wanted;
+  for (const PresetRun& run : preset.runs) {
+    wanted.emplace(run.config.get_string("run.task"), run.config.get_string("run.method"),
+                   run.config.get_string("run.variant", ""));
+  }
+  std::vector<RunResult> kept;
+  for (const RunResult& run : runs) {
+    if (wanted.count({run.task, run.method, run.variant}) != 0) kept.push_back(run);
+  }
+  if (kept.empty()) usage_error("none of the {} runs found belongs to preset {}", runs.size(), preset.name);
+  return kept;
+}
+
+void run_plot(const PlotArgs& args) {
+  LearningCurvePlotOptions options;
+  std::vector<RunResult> loaded = load_runs({args.paths.begin(), args.paths.end()});
+  options.out = args.out;
+  options.title = args.title;
+  if (!args.preset.empty()) {
+    const Preset preset = load_preset(args.preset);
+    loaded = runs_of_preset(loaded, preset);
+    if (options.title.empty()) options.title = preset.description;
+    if (options.out.empty()) options.out = std::filesystem::path(args.paths.front()) / (preset.name + ".png");
+  }
+  if (options.out.empty()) usage_error("--out is required (or --preset, which writes DIR/<preset>.png)");
+  options.keep_script = args.keep_script;
+  if (!args.max_env_steps.empty()) {
+    options.max_env_steps = parse_env_step(args.max_env_steps, "--max-env-steps");
+    if (options.max_env_steps == 0) usage_error("--max-env-steps 0: the x axis must end after step 0");
+  }
+  std::vector<CurveGroup> runs = group_runs(loaded);
+  std::vector<CurveGroup> references = load_reference_files(reference_paths(args.references));
+  if (!args.probe.empty()) {
+    runs = probe_curves(runs, args.probe);
+    if (runs.empty()) {
+      usage_error("--probe {}: none of the {} runs logged a pseudo-action probe with a {} (run.probe_samples; "
+                  "pixel errors come from pixel runs only)",
+                  args.probe, loaded.size(), args.probe);
+    }
+    references.clear();
+    options.y_label = args.probe == "state_error" ? "probe state error (log scale)" : "probe pixel error (log scale)";
+    // The candidates' errors span decades (the average's ~1e-3 to a random action's ~0.2).
+    options.log_y = true;
+  }
+  plot_learning_curves(runs, references, options);
+  if (!args.probe.empty()) {
+    fmt::print("wrote {} ({} probe curves from {} runs)\n", options.out.string(), runs.size(), loaded.size());
+    return;
+  }
+  std::size_t seeds = 0;
+  for (const CurveGroup& group : runs) seeds += group.seeds.size();
+  fmt::print("wrote {} ({} runs in {} curves)\n", options.out.string(), seeds, runs.size());
+}
+
+}  // namespace
+
+void add_plot_command(CLI::App& app) {
+  CLI::App* command = app.add_subcommand("plot", "Draw learning curves (eval return against env steps) as a PNG");
+  auto args = std::make_shared<PlotArgs>();
+  command->add_option("paths", args->paths, "Run directories or folders holding runs (searched recursively)")
+      ->required();
+  command->add_option("--out", args->out, "Output PNG file (required unless --preset)");
+  command->add_option("--probe", args->probe,
+                      "Draw the pseudo-action probe's errors logged in train.csv instead of returns: one panel per "
+                      "task and method, one line per candidate")
+      ->check(CLI::IsMember({"state_error", "pixel_error"}));
+  command->add_option("--preset", args->preset,
+                      "Draw this preset's figure: its runs only, titled with its description (default --out DIR/<preset>.png)");
+  // One file per --reference (repeatable, or comma-separated) so that it never swallows the run paths.
+  command->add_option("--reference", args->references,
+                      "Peer score CSV (drq or DrQ-v2 layout) to overlay on the panels of its tasks; repeatable, or comma-separated")
+      ->allow_extra_args(false);
+  command->add_option("--title", args->title, "Figure title");
+  command->add_option("--max-env-steps", args->max_env_steps,
+                      "End of the x axis in env steps (e.g. 500000 or 500k); default: the runs' last evaluation");
+  command->add_flag("--keep-script", args->keep_script,
+                    "Keep the gnuplot script and data beside the PNG (FILE.gp, FILE.data/)");
+  command->callback([args] { run_plot(*args); });
+}
+
+}  // namespace skipframe

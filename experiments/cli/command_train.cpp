@@ -1,0 +1,109 @@
+// `skipframe train --task T --method M --obs pixels|states --seed S --env-steps N --out DIR
+//  [--set key=value ...] [--threads N] [--device cpu|cuda] [--config FILE] [--video]`
+// `skipframe train --resume DIR`: continue DIR's run from its checkpoint (docs/architecture.md).
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <filesystem>
+
+#include "agents/api/method_spec.h"
+#include "core/util/errors.h"
+#include "core/util/output_directory.h"
+#include "core/util/stop_signals.h"
+#include "experiments/cli/commands.h"
+#include "experiments/run/training_run.h"
+
+namespace skipframe {
+namespace {
+
+struct TrainArgs {
+  std::string config_file;
+  std::string task, method, obs, device;
+  int seed = -1;
+  long long env_steps = -1;
+  int threads = -1;
+  std::vector<std::string> overrides;
+  std::string out;
+  bool video = false;
+  std::string resume;
+};
+
+void print_result(const PreparedRun& run, const TrainingSummary& summary, const std::string& dir) {
+  fmt::print("{} {} {} seed {}: final eval return {:.1f} (best {:.1f}) after {} env steps in {:.0f} s -> {}\n",
+             run.settings.task, run.settings.method, run.settings.obs, run.settings.seed, summary.final_eval_return,
+             summary.best_eval_return, summary.env_steps, summary.wall_s, dir);
+}
+
+// A run stopped by Ctrl-C or SIGTERM (core/util/stop_signals.h) says how to continue and exits with
+// 128 + the signal; a finished one prints its result.
+void report(const PreparedRun& run, const TrainingSummary& summary, const std::string& dir) {
+  if (summary.stopped_by_signal != 0) {
+    fmt::print(stderr, "{}: stopped after {} env steps{}; continue with: skipframe train --resume {}\n", dir,
+               summary.env_steps, summary.checkpoint_at_stop ? " (checkpoint written)" : "", dir);
+    throw StoppedBySignal(summary.stopped_by_signal);
+  }
+  print_result(run, summary, dir);
+}
+
+void resume_train(const std::string& dir_text) {
+  const std::filesystem::path dir(dir_text);
+  if (!std::filesystem::is_directory(dir)) usage_error("cannot resume {}: no such directory", dir_text);
+  if (!std::filesystem::is_regular_file(dir / "config.toml")) {
+    usage_error("cannot resume {}: it is not a run directory (it has no config.toml)", dir_text);
+  }
+  if (std::filesystem::exists(dir / "summary.json")) {
+    fmt::print("{}: the run has already finished (summary.json is there); nothing to do\n", dir_text);
+    return;
+  }
+  const PreparedRun run = prepare_run(Config::load_file(dir / "config.toml"));
+  const StopSignals stop_signals(StopSignals::Repeat::Terminate);
+  report(run, resume_run(run, dir), dir_text);
+}
+
+void run_train(const TrainArgs& args) {
+  if (!args.resume.empty()) return resume_train(args.resume);
+  if (args.out.empty()) usage_error("train needs --out DIR (or --resume DIR)");
+  // Precedence: --config file, then the flags, then --set (the most specific wins).
+  Config config = args.config_file.empty() ? Config() : Config::load_file(args.config_file);
+  if (!args.task.empty()) config.set_string("run.task", args.task);
+  if (!args.method.empty()) config.set_string("run.method", args.method);
+  if (!args.obs.empty()) config.set_string("run.obs", args.obs);
+  if (!args.device.empty()) config.set_string("run.device", args.device);
+  if (args.seed >= 0) config.set_int("run.seed", args.seed);
+  if (args.env_steps >= 0) config.set_int("run.env_steps", args.env_steps);
+  if (args.threads >= 0) config.set_int("run.threads", args.threads);
+  for (const std::string& assignment : args.overrides) config.set_from_text(assignment);
+  if (args.video) config.set_bool("run.video", true);
+  const PreparedRun run = prepare_run(config);  // all checks before the directory is touched
+  prepare_output_directory(args.out, false);
+  const StopSignals stop_signals(StopSignals::Repeat::Terminate);
+  report(run, execute_run(run, args.out), args.out);
+}
+
+}  // namespace
+
+void add_train_command(CLI::App& app) {
+  CLI::App* command = app.add_subcommand("train", "Train one agent on one task and write its logs");
+  auto args = std::make_shared<TrainArgs>();
+  command->add_option("--config", args->config_file, "A config.toml or preset to start from (replays a run)");
+  command->add_option("--task", args->task, "Task name (see `skipframe tasks`)");
+  command->add_option("--method", args->method, fmt::format("{} (`skipframe methods`)", fmt::join(method_names(), ", ")));
+  command->add_option("--obs", args->obs, "pixels or states")->check(CLI::IsMember({"pixels", "states"}));
+  command->add_option("--seed", args->seed, "Seed")->check(CLI::NonNegativeNumber);
+  command->add_option("--env-steps", args->env_steps, "Training budget in env steps")->check(CLI::PositiveNumber);
+  command->add_option("--threads", args->threads, "LibTorch intra-op threads")->check(CLI::Range(1, 256));
+  command->add_option("--device", args->device, "cpu, cuda or cuda:N");
+  command->add_option("--set", args->overrides, "Override any setting: key=value (repeatable)");
+  CLI::Option* out = command->add_option("--out", args->out, "Run directory (created; must not hold files)");
+  command->add_flag("--video", args->video, "Write DIR/videos/eval_<env_step>.mp4 of each evaluation (needs ffmpeg)");
+  CLI::Option* resume = command->add_option(
+      "--resume", args->resume,
+      "Continue the run in DIR from its checkpoint with DIR/config.toml (alone: no other option)");
+  for (CLI::Option* option : command->get_options()) {
+    if (option != resume && option != command->get_help_ptr()) resume->excludes(option);
+  }
+  (void)out;
+  command->callback([args] { run_train(*args); });
+}
+
+}  // namespace skipframe

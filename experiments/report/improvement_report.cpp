@@ -1,0 +1,99 @@
+#include "experiments/report/improvement_report.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <map>
+#include <tuple>
+
+#include "core/util/env_step_text.h"
+#include "experiments/report/score_comparison.h"
+#include "core/util/text_table.h"
+
+namespace skipframe {
+namespace {
+
+// A row: methods X and Y under the same observation kind and variant.
+struct PairKey {
+  std::string x, y, obs, variant;
+  bool operator<(const PairKey& other) const {
+    return std::make_tuple(method_order(x), x, method_order(y), y, obs, variant) <
+           std::make_tuple(method_order(other.x), other.x, method_order(other.y), other.y, other.obs, other.variant);
+  }
+};
+
+std::string pair_label(const PairKey& pair, bool several_obs) {
+  std::string label = pair.x + " > " + pair.y;
+  if (!pair.variant.empty()) label += " (" + pair.variant + ")";
+  if (several_obs) label += " [" + pair.obs + "]";
+  return label;
+}
+
+bool same_setting(const CurveGroup& a, const CurveGroup& b) {
+  return a.task == b.task && a.obs == b.obs && a.variant == b.variant && a.action_repeat == b.action_repeat &&
+         a.method != b.method;
+}
+
+}  // namespace
+
+std::string improvement_table(const std::vector<CurveGroup>& runs, const std::vector<std::int64_t>& steps, bool markdown) {
+  std::vector<std::string> tasks;
+  bool several_obs = false;
+  for (const CurveGroup& group : runs) {
+    if (group.reference) continue;
+    if (std::find(tasks.begin(), tasks.end(), group.task) == tasks.end()) tasks.push_back(group.task);
+    several_obs = several_obs || group.obs != runs.front().obs;
+  }
+  std::stable_sort(tasks.begin(), tasks.end(),
+                   [](const std::string& a, const std::string& b) { return task_order(a) < task_order(b); });
+  // Every pair of groups of one task and setting, the later method first.
+  std::map<PairKey, std::map<std::string, std::pair<const CurveGroup*, const CurveGroup*>>> pairs;
+  for (const CurveGroup& x : runs) {
+    for (const CurveGroup& y : runs) {
+      if (x.reference || y.reference || !same_setting(x, y) || method_order(x.method) <= method_order(y.method)) continue;
+      pairs[PairKey{x.method, y.method, x.obs, x.variant}][x.task] = {&x, &y};
+    }
+  }
+
+  std::vector<std::string> header = {"pair"};
+  header.insert(header.end(), tasks.begin(), tasks.end());
+  header.push_back("over tasks [95% CI]");
+  std::vector<ColumnAlign> align(header.size(), ColumnAlign::Right);
+  align[0] = ColumnAlign::Left;
+  const TableStyle style = markdown ? TableStyle::Markdown : TableStyle::Plain;
+
+  std::string text;
+  for (const std::int64_t step : steps) {
+    std::vector<std::vector<std::string>> rows;
+    for (const auto& [pair, by_task] : pairs) {
+      std::vector<std::string> row = {pair_label(pair, several_obs)};
+      std::vector<PairedScores> scores;
+      for (const std::string& task : tasks) {
+        const auto found = by_task.find(task);
+        PairedScores task_scores;
+        if (found != by_task.end()) {
+          task_scores.x = seed_values_at(*found->second.first, step);
+          task_scores.y = seed_values_at(*found->second.second, step);
+        }
+        if (task_scores.x.empty() || task_scores.y.empty()) {
+          row.push_back("-");
+          continue;
+        }
+        row.push_back(fmt::format("{:.2f} ({}x{})", probability_of_improvement(task_scores.x, task_scores.y),
+                                  task_scores.x.size(), task_scores.y.size()));
+        scores.push_back(std::move(task_scores));
+      }
+      if (scores.empty()) continue;
+      const ImprovementEstimate estimate = average_probability_of_improvement(scores);
+      row.push_back(fmt::format("{:.2f} [{:.2f}, {:.2f}] ({} task{})", estimate.probability, estimate.low,
+                                estimate.high, estimate.tasks, estimate.tasks == 1 ? "" : "s"));
+      rows.push_back(std::move(row));
+    }
+    text += fmt::format("{}P(X > Y) at env step {}: how often a run of X beats a run of Y (0.5: no difference)\n\n",
+                        text.empty() ? "" : "\n", format_env_step(step));
+    text += rows.empty() ? std::string("no pair of methods has seeds at this step\n") : format_table(header, rows, align, style);
+  }
+  return text;
+}
+
+}  // namespace skipframe

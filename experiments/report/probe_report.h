@@ -1,0 +1,37 @@
+#pragma once
+// The probe table of `skipframe report --probe`: the pseudo-action probe's state error (and pixel
+// error, for pixel runs) that the trainer logged at its evaluations (train.csv's probe_* columns),
+// at given env steps, mean ± std over seeds, one row per task, method and step.
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "experiments/report/run_results.h"
+
+namespace skipframe {
+
+// The probes a run's train.csv logged: env step -> column -> value, NaN where not measured. The
+// columns are the probe_* ones and d2_size (D2's size when the probe was taken); a step logged
+// twice (a resumed run) keeps its last row. Empty without train.csv or its probe columns; a last
+// row still being written is left out.
+using ProbeRows = std::map<std::int64_t, std::map<std::string, double>>;
+ProbeRows read_probe_rows(const std::filesystem::path& run_directory);
+
+// Each seed contributes its last probe at or before the step, once it has trained up to the step
+// (the rule of the return tables).
+// Runs without probes (no probe columns, or none measured yet) show "-". The note under the table
+// names the scale the runs logged with (run.probe_scale), and a scale column appears when the
+// groups differ in it; UsageError for a group whose seeds logged with different scales (as for
+// probe_curves).
+std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::vector<std::int64_t>& steps,
+                               bool markdown);
+
+// The probe's trend over training as curves for plot_learning_curves: one group per run group
+// and candidate (not "recorded", the zero line), its `task` "<task> <method>" (one panel each),
+// each seed's probes as its points. `kind` is "state_error" or "pixel_error". Empty when no run
+// logged a probe of that kind.
+std::vector<CurveGroup> probe_curves(const std::vector<CurveGroup>& runs, const std::string& kind);
+
+}  // namespace skipframe
