@@ -18,8 +18,8 @@ namespace {
 
 // Level 1 with literals left uncompressed: against a reference frame, Huffman-coding the literals
 // saves only ~5% of the size but takes ~40% of the decoding time, and decoding is what sampling
-// pays (docs/architecture.md, "Replay storage"); higher levels save under 5% more and compress
-// 1.5-2x slower.
+// pays (docs/replay_store.md, "Compression"; the times: docs/benchmarks.md); higher levels save
+// under 5% more and compress 1.5-2x slower.
 constexpr int kZstdLevel = 1;
 
 std::uint32_t read_le32(const std::uint8_t* bytes) {

@@ -4,7 +4,7 @@
 // Rendered DMC frames compress poorly on their own (zstd: 1.4-1.7x at 100x100, because the
 // skybox's random stars and the floor's anti-aliased grid leave few repeats inside one frame) but
 // well against a recent frame of the same episode, which shares the background and most of the
-// bodies: 3.7-26x with zstd (docs/architecture.md, "Replay storage", has the measurements). So a
+// bodies: 3.7-26x with zstd (docs/benchmarks.md, "Frame compression", has the measurements). So a
 // frame may be encoded with a reference frame as history (zstd's raw-content prefix, lz4's
 // dictionary), and decoding then needs that same reference, raw. The FrameStore picks them.
 //

@@ -1,7 +1,7 @@
 #pragma once
 // ReplayStore: one FrameStore and the two replay buffers of the method as index views over it,
-// D1 (canonical transitions) and D2 (skipped-frame transitions). docs/architecture.md "Replay
-// storage" states the semantics ("Exact semantics") and the memory arithmetic ("Where the bytes go").
+// D1 (canonical transitions) and D2 (skipped-frame transitions). docs/replay_store.md states the
+// semantics ("Exact semantics") and the memory arithmetic ("Where the bytes go").
 //
 // Indices. Within an episode, env step e = 0 is the reset frame o_0 and r_e is the reward of the
 // step that led to o_e. The agent decides at t = 0, K, 2K, ... and repeats a_t for K env steps.

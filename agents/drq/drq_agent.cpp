@@ -83,7 +83,7 @@ const AgentRegistration registration{
       config.sac.inverse_dynamics = options.relabeler_needs.inverse_dynamics;
       return std::make_unique<DrqAgent>(context, config);
     },
-    2.0, 20};
+    1.75, 20};  // bench update from states: drq 186 ms against sac's 108 per agent step
 const MethodRegistration drq{{"drq", "drq", "random_shift", "none", 1, "DrQ: targets and Q losses averaged over augmentations (K = M = 2)"}, 100};
 const MethodRegistration drq_idm{{"drq_idm", "drq", "random_shift", "idm", 1, "DrQ with skipped frames and IDM pseudo-actions"}, 110};
 

@@ -1,6 +1,7 @@
 #include "core/trainer/off_policy_trainer.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -216,7 +217,9 @@ void OffPolicyTrainer::start_episode() {
 void OffPolicyTrainer::start_fresh() {
   const TrainerSettings& s = settings_;
   eval_log_ = std::make_unique<CsvLog>(run_dir_ / "eval.csv", kEvalColumns);
-  train_log_ = std::make_unique<CsvLog>(run_dir_ / "train.csv", train_columns_);
+  file_columns_ = train_columns_;
+  column_source_.clear();
+  train_log_ = std::make_unique<CsvLog>(run_dir_ / "train.csv", file_columns_);
   timing_log_ = std::make_unique<CsvLog>(run_dir_ / "timing.csv", PhaseTimes::columns());
   counters_ = Counters{};
   counters_.best_eval_return = -std::numeric_limits<double>::infinity();
@@ -361,6 +364,11 @@ void OffPolicyTrainer::write_train_row() {
     row.insert(row.end(), hook_columns_.size(), std::nan(""));
   }
   hook_row_.clear();
+  if (!column_source_.empty()) {
+    std::vector<double> mapped;
+    for (const int source : column_source_) mapped.push_back(source >= 0 ? row[static_cast<std::size_t>(source)] : std::nan(""));
+    row = std::move(mapped);
+  }
   train_log_->write(row);
   c.train_rows = train_log_->rows();
   timing_log_->write(phase_times_.row(static_cast<double>(c.env_steps), seconds));
@@ -370,6 +378,38 @@ void OffPolicyTrainer::write_train_row() {
   c.episodes_since_log = 0;
   c.env_steps_at_log = c.env_steps;
   since_log_.restart();
+}
+
+void OffPolicyTrainer::adopt_train_header(const std::filesystem::path& file) {
+  file_columns_ = train_columns_;
+  column_source_.clear();
+  std::ifstream in(file);
+  std::string line;
+  if (!std::getline(in, line)) return;  // CsvLog names the problem
+  std::vector<std::string> header;
+  std::stringstream fields(line);
+  for (std::string field; std::getline(fields, field, ',');) header.push_back(field);
+  if (header == train_columns_) return;
+  // A run begun by a build with other metrics or probe candidates (another relabeler registered)
+  // keeps its own columns: each is filled by name, and what this build adds is not written.
+  std::vector<std::string> missing, dropped;
+  for (const std::string& column : header) {
+    const auto found = std::find(train_columns_.begin(), train_columns_.end(), column);
+    column_source_.push_back(found == train_columns_.end() ? -1 : static_cast<int>(found - train_columns_.begin()));
+    if (found == train_columns_.end()) missing.push_back(column);
+  }
+  for (const std::string& column : train_columns_) {
+    if (std::find(header.begin(), header.end(), column) == header.end()) dropped.push_back(column);
+  }
+  for (const char* required : {"env_step", "agent_step", "updates"}) {
+    if (std::find(header.begin(), header.end(), required) == header.end()) {
+      usage_error("cannot resume: {} has no '{}' column", file.string(), required);
+    }
+  }
+  file_columns_ = header;
+  fmt::print(stderr, "[{}] train.csv keeps the columns it was begun with{}{}\n", settings_.task,
+             dropped.empty() ? "" : fmt::format("; not written: {}", fmt::join(dropped, ", ")),
+             missing.empty() ? "" : fmt::format("; left empty: {}", fmt::join(missing, ", ")));
 }
 
 void OffPolicyTrainer::run_hooks() {
@@ -635,7 +675,8 @@ void OffPolicyTrainer::restore() {
     }
   }
   eval_log_ = std::make_unique<CsvLog>(run_dir_ / "eval.csv", kEvalColumns, true, c.eval_rows);
-  train_log_ = std::make_unique<CsvLog>(run_dir_ / "train.csv", train_columns_, true, c.train_rows);
+  adopt_train_header(run_dir_ / "train.csv");
+  train_log_ = std::make_unique<CsvLog>(run_dir_ / "train.csv", file_columns_, true, c.train_rows);
   // A run begun before timing.csv existed starts one here; otherwise its rows up to the checkpoint stay.
   const std::filesystem::path timing = run_dir_ / "timing.csv";
   timing_log_ = std::filesystem::exists(timing)

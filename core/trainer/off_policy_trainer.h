@@ -15,8 +15,8 @@
 // evaluation, and always once at the end (so a finished run's agent and buffers can be loaded
 // again). A checkpoint may fall inside an episode: it keeps the env's generator state from before
 // the episode's reset and the episode's actions, and a resume replays them on the physics (cheap,
-// no rendering) and checks that it reached the saved state bit for bit. docs/architecture.md,
-// "Checkpoints and resume", has the format.
+// no rendering) and checks that it reached the saved state bit for bit. docs/checkpoints.md
+// has the format.
 //
 // train.csv's columns are the loop's counters, every metric the agent and the relabeler declare
 // (Agent::metric_names, "extra_" + Agent::critic_metric_names for the critic-only updates,
@@ -143,7 +143,8 @@ class OffPolicyTrainer {
   void start_episode();  // resets the env from its generator and starts the episode everywhere
   void write_train_row();
   void run_evaluation();
-  void run_hooks();  // every hook's values for this evaluation step into hook_row_
+  void run_hooks();
+  void adopt_train_header(const std::filesystem::path& file);  // every hook's values for this evaluation step into hook_row_
   void print_progress();
   void write_summary();
   double wall_seconds() const { return counters_.wall_before + wall_.seconds(); }
@@ -181,6 +182,10 @@ class OffPolicyTrainer {
   bool pretraining_stopped_ = false;  // a stop signal came during the IDM pre-training
   std::vector<double> hook_row_;  // the hooks' train.csv values until that row is written
   std::vector<std::string> train_columns_, metric_columns_, hook_columns_;
+  // train.csv's columns as the file has them: train_columns_, or on resume those the run was begun
+  // with (column_source_: each one's index in train_columns_, -1 for none; empty when they agree).
+  std::vector<std::string> file_columns_;
+  std::vector<int> column_source_;
   std::set<std::string> update_metrics_, critic_metrics_, relabeler_metrics_;
 
   TransitionBatch d1_batch_, d2_batch_, extra_batch_;

@@ -41,17 +41,22 @@ double process_cpu_seconds() {
   return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
 }
 
-// Fills `store` with `episodes` whole episodes of the run's task.
-void fill_store(const TrainerSettings& settings, const EnvSpec& spec, int episodes, ReplayStore& store) {
+// Fills `store` with `episodes` whole episodes of the run's task, calling `after_step` after each
+// agent step. Pixel stores get a few hundred real frames cycled (render speed would dominate)
+// unless `simulated` asks for real rollouts: a store that keeps physics states needs them.
+void fill_store(const TrainerSettings& settings, const EnvSpec& spec, int episodes, ReplayStore& store, bool simulated,
+                const std::function<void()>& after_step) {
   const auto env = make_env(settings.task, env_options_for(settings));
-  if (spec.observation_kind == ObservationKind::Pixels) {
+  if (spec.observation_kind == ObservationKind::Pixels && !simulated) {
     const std::vector<std::vector<std::uint8_t>> frames = render_episode_frames(*env, 200, 1);
     TimeStep first;
     first.pixels = frames[0];
     for (int e = 0; e < episodes; ++e) {
       store.begin_episode(first);
-      for (const AgentStep& step : build_episode(spec, settings.action_repeat, true, frames, 1 + e))
+      for (const AgentStep& step : build_episode(spec, settings.action_repeat, true, frames, 1 + e)) {
         store.add_agent_step(step);
+        after_step();
+      }
     }
     return;
   }
@@ -61,8 +66,11 @@ void fill_store(const TrainerSettings& settings, const EnvSpec& spec, int episod
     store.begin_episode(repeat.reset(static_cast<std::uint32_t>(1 + e)));
     AgentStep step;
     do {
-      step = repeat.step(uniform_random_action(spec, random));
+      std::vector<double> action = uniform_random_action(spec, random);
+      for (double& value : action) value = static_cast<double>(static_cast<float>(value));  // as the trainer applies it
+      step = repeat.step(action);
       store.add_agent_step(step);
+      after_step();
     } while (!step.last);
   }
 }
@@ -96,10 +104,27 @@ nlohmann::ordered_json measure_agent_steps(const UpdateBenchmarkRequest& args) {
   replay.d1_capacity = s.d1_capacity;
   replay.d2_capacity = s.d2_capacity;
   replay.store_skipped_frames = true;  // the same store for every method: only the updates differ
+  // What the relabeler needs of the store: physics states and stored labels (the oracle's).
+  const RelabelerNeeds needs = method.relabeler->needs();
+  replay.physics_state_dim = needs.physics_states ? spec.physics_state_dim : 0;
+  replay.stored_labels = needs.stored_labels;
   replay.compression =
       spec.observation_kind == ObservationKind::Pixels ? parse_frame_compression(s.compression) : FrameCompression::None;
   ReplayStore store(replay);
-  fill_store(s, spec, args.episodes, store);
+  std::unique_ptr<DmcEnv> simulator;
+  if (needs.physics_states) simulator = make_env(s.task, env_options_for(s));
+  method.relabeler->attach({&store, simulator.get()});
+  // Labels computed when windows close are part of an agent step's cost (the trainer's label_s).
+  double label_seconds = 0.0;
+  std::int64_t labelled_steps = 0;
+  fill_store(s, spec, args.episodes, store, needs.physics_states, [&] {
+    if (!needs.stored_labels) return;
+    const Stopwatch watch;
+    method.relabeler->on_windows_closed();
+    label_seconds += watch.seconds();
+    ++labelled_steps;
+  });
+  const double label_ms = labelled_steps > 0 ? label_seconds * 1e3 / static_cast<double>(labelled_steps) : 0.0;
   if (store.d1_size() < s.batch_size) {
     usage_error("bench update: the store holds {} D1 transitions, fewer than --batch {} (raise --episodes)",
                 store.d1_size(), s.batch_size);
@@ -215,7 +240,7 @@ nlohmann::ordered_json measure_agent_steps(const UpdateBenchmarkRequest& args) {
   report["action_repeat"] = s.action_repeat;
   report["extra_updates"] = s.extra_updates;
   report["agent_steps_timed"] = steps;
-  report["ms_per_agent_step"] = step_ms;
+  report["ms_per_agent_step"] = step_ms + label_ms;
   report["cpu_ms_per_agent_step"] = step_cpu_ms;  // all threads' CPU time
   nlohmann::ordered_json breakdown;
   double accounted = 0.0;
@@ -224,6 +249,7 @@ nlohmann::ordered_json measure_agent_steps(const UpdateBenchmarkRequest& args) {
     accounted += profile.seconds(phase);
   }
   breakdown["other"] = std::max(0.0, step_ms - accounted * 1e3 / steps);
+  breakdown["label"] = label_ms;  // labels computed when the agent step's windows close (timed while filling)
   report["breakdown_ms"] = breakdown;
   report["critic_update_ms"] = critic_ms;
   report["act_ms"] = act_ms;

@@ -1,6 +1,6 @@
 // `skipframe train --task T --method M --obs pixels|states --seed S --env-steps N --out DIR
 //  [--set key=value ...] [--threads N] [--device cpu|cuda] [--config FILE] [--video]`
-// `skipframe train --resume DIR`: continue DIR's run from its checkpoint (docs/architecture.md).
+// `skipframe train --resume DIR`: continue DIR's run from its checkpoint (docs/checkpoints.md).
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 

@@ -168,7 +168,7 @@ std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::v
           : "each coordinate scaled by the spread of the recorded end states over the probed samples "
             "(run.probe_scale = samples)";
   return format_table(header, rows, align, markdown ? TableStyle::Markdown : TableStyle::Plain) +
-         "\nPseudo-action probe (docs/architecture.md): normalised state error reached by replaying skipped-frame "
+         "\nPseudo-action probe (docs/probe.md): normalised state error reached by replaying skipped-frame "
          "transitions with each candidate action, " + scale_note + "; mean ± population std over seeds (seeds "
          "counted), each seed's last probe at or before the step. recorded is the zero-error check; - where not "
          "measured (idm: agents without an IDM).\n";

@@ -3,6 +3,8 @@
 // are refused.
 #include <gtest/gtest.h>
 
+#include "tests/null_agent.h"
+
 #include "agent_test_helpers.h"
 #include "agents/api/agent_registry.h"
 #include "agents/api/method.h"
@@ -138,19 +140,10 @@ TEST(MakeMethod, RefusesUnknownNamesAndKeys) {
 }
 
 TEST(MakeMethod, AWrongAgentRelabelerPairingFailsWhenTheMethodIsBuilt) {
-  // An agent that cannot carry an IDM, paired with a relabeler that needs one.
-  struct NoIdmAgent : Agent {
-    std::vector<double> act(const Observation&, ActMode) override { return {0.0}; }
-    Metrics update(const TransitionBatch&, std::int64_t) override { return {}; }
-    Metrics update_critic(const TransitionBatch&) override { return {}; }
-    std::vector<std::string> metric_names() const override { return {}; }
-    std::vector<std::string> critic_metric_names() const override { return {}; }
-    void save(const std::string&) const override {}
-    void load(const std::string&) override {}
-  };
+  // An agent that cannot carry an IDM (NullAgent), paired with a relabeler that needs one.
   static const AgentRegistration registration{
       "no_idm_agent", [] { return std::vector<SettingDescription>{}; },
-      [](const AgentContext&, const AgentBuildOptions&) { return std::make_unique<NoIdmAgent>(); }};
+      [](const AgentContext&, const AgentBuildOptions&) { return std::make_unique<testing::NullAgent>(); }};
   MethodSpec spec = find_method("sac_idm");
   spec.agent = "no_idm_agent";
   try {

@@ -2,6 +2,8 @@
 // IDM candidate only where the agent has one, and a clear refusal for runs it cannot probe.
 #include <gtest/gtest.h>
 
+#include "core/trainer/pseudo_action_probe.h"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -173,7 +175,9 @@ TEST(ProbeCommand, AsOfEnvStepReproducesTheTrainersProbeRow) {
     if (first == std::string::npos) continue;
     if (every_line.compare(first, 4, "304 ") == 0 || every_line.compare(first, 4, "600 ") == 0) {
       ++step_rows;
-      EXPECT_EQ(std::count(every_line.begin(), every_line.end(), '/'), 6) << every_line;  // replayed / logged
+      // One "replayed / logged" cell per candidate.
+      EXPECT_EQ(std::count(every_line.begin(), every_line.end(), '/'), static_cast<long>(probe_candidate_names().size()))
+          << every_line;
     }
   }
   EXPECT_EQ(step_rows, 2) << every_table.out;

@@ -159,9 +159,13 @@ void check_killed_and_resumed(const std::string& name, const Config& config, int
   const fs::path scratch = fresh_run_dir(name + "_" + std::to_string(::getpid()));
   const fs::path config_file = write_config(scratch, config);
   const fs::path reference = scratch / "reference", resumed = scratch / "resumed";
-  // The uninterrupted run in this process (the same libraries as the program's).
-  fs::create_directories(reference);
-  execute_run(prepare_run(config), reference);
+  // The uninterrupted run, by the program too: this test binary registers relabelers and agents
+  // of its own, which would give its runs more probe columns than the program's.
+  std::string reference_log;
+  ASSERT_EQ(run_to_end(spawn_skipframe({"train", "--config", config_file.string(), "--out", reference.string()}),
+                       reference_log),
+            0)
+      << reference_log;
 
   // SKIPFRAME_KILL_SEED=N draws other kill points (soak testing); the draws are printed.
   if (const char* text = std::getenv("SKIPFRAME_KILL_SEED")) seed = static_cast<std::uint32_t>(std::stoul(text));
@@ -212,8 +216,11 @@ TEST(CheckpointResume, StopSignalCheckpointsAndTheResumeEndsLikeTheUninterrupted
   const fs::path scratch = fresh_run_dir("stop_signal_" + std::to_string(::getpid()));
   const fs::path config_file = write_config(scratch, config);
   const fs::path reference = scratch / "reference", stopped = scratch / "stopped";
-  fs::create_directories(reference);
-  execute_run(prepare_run(config), reference);
+  std::string reference_log;
+  ASSERT_EQ(run_to_end(spawn_skipframe({"train", "--config", config_file.string(), "--out", reference.string()}),
+                       reference_log),
+            0)
+      << reference_log;
 
   Child child = spawn_skipframe({"train", "--config", config_file.string(), "--out", stopped.string()});
   // The evaluation at env step 0, then the first progress rows: training is under way.
@@ -274,7 +281,8 @@ TEST(CheckpointResume, PixelRunKilledAtRandomPointsEndsLikeTheUninterruptedRun) 
 TEST(CheckpointResume, OracleStateRunKilledAtRandomPointsEndsLikeTheUninterruptedRun) {
   Config config = state_run();
   config.set_string("run.method", "sac_oracle");
-  check_killed_and_resumed("kill_oracle", config, 3, 16);
+  config.set_int("run.env_steps", 1200);  // its labels cost a window search each
+  check_killed_and_resumed("kill_oracle", config, 2, 16);
 }
 
 // DrQ's extra augmentation draws per update and cutout's boxes: both generators travel with the
@@ -533,6 +541,26 @@ TEST_F(FinishedStateRun, CheckpointWhoseObservationDisagreesWithItsEpisodeIsRefu
   rewritten.write(state);
   relist_checkpoint_file(copy, "trainer.bin");
   expect_refused_in_process(copy, "trainer.bin is corrupt: its observation value");
+}
+
+// A run begun by a build with other columns (another relabeler registered: another probe
+// candidate) resumes keeping its own header; each column is filled by name.
+TEST_F(FinishedStateRun, ResumeKeepsTheColumnsTheRunWasBegunWith) {
+  const fs::path copy = unfinished_copy("other_columns");
+  Table train = read_csv(copy / "train.csv");
+  std::string text;
+  for (std::size_t row = 0; row < train.size(); ++row) {
+    train[row].insert(train[row].begin() + 5, row == 0 ? "probe_gone_state_error" : "0.5");
+    for (std::size_t i = 0; i < train[row].size(); ++i) text += (i ? "," : "") + train[row][i];
+    text += "\n";
+  }
+  std::ofstream(copy / "train.csv") << text;
+  std::string log;
+  ASSERT_EQ(run_to_end(spawn_skipframe({"train", "--resume", copy.string()}), log), 0) << log;
+  EXPECT_NE(log.find("keeps the columns it was begun with"), std::string::npos) << log;
+  const Table resumed = read_csv(copy / "train.csv");
+  EXPECT_EQ(resumed[0], train[0]);
+  for (std::size_t row = 1; row < resumed.size(); ++row) EXPECT_EQ(resumed[row].size(), train[0].size());
 }
 
 TEST_F(FinishedStateRun, HalfWrittenCheckpointDirectoryIsIgnored) {

@@ -135,7 +135,9 @@ bool any_finite(const std::vector<double>& values) {
   return false;
 }
 
-TEST_F(ExtensionStories, TrainCsvHasEachPartsOwnMetrics) {
+// One test, so that the six runs are trained once (ctest starts a process per test).
+TEST_F(ExtensionStories, EachRunShowsUpInTrainCsvReportPlotAndProbeUnderItsOwnName) {
+  // ---- train csv has each parts own metrics ----
   const CsvTable midpoint = CsvTable::read(*root_ / "midpoint" / "train.csv");
   EXPECT_TRUE(any_finite(column_values(midpoint, "midpoint_label_magnitude")));
   EXPECT_TRUE(any_finite(column_values(midpoint, "extra_critic_loss")));
@@ -149,9 +151,7 @@ TEST_F(ExtensionStories, TrainCsvHasEachPartsOwnMetrics) {
   const std::string cutout = testing::slurp(*root_ / "cutout" / "config.toml");
   EXPECT_NE(cutout.find("augmentation = 'cutout'"), std::string::npos) << cutout;
   EXPECT_NE(cutout.find("max_size = 12"), std::string::npos) << cutout;
-}
-
-TEST_F(ExtensionStories, ReportAndPlotNameEachRunByItsOwnParts) {
+  // ---- report and plot name each run by its own parts ----
   const ProgramResult report = run_program({"report", root_->string(), "--at", "400"});
   ASSERT_EQ(report.status, 0) << report.out;
   for (const char* label : {"sac_avg[relabeler=midpoint]", "drq", "drq_idm", "sac[augmentation=cutout]"}) {
@@ -161,9 +161,7 @@ TEST_F(ExtensionStories, ReportAndPlotNameEachRunByItsOwnParts) {
   const ProgramResult plot = run_program({"plot", root_->string(), "--out", png.string()});
   ASSERT_EQ(plot.status, 0) << plot.out;
   EXPECT_TRUE(fs::exists(png));
-}
-
-TEST_F(ExtensionStories, ProbeReplaysTheNewRelabelersLabels) {
+  // ---- probe replays the new relabelers labels ----
   const ProgramResult probe = run_program({"probe", "--run", (*root_ / "midpoint").string(), "--samples", "16", "--no-best", "--json"});
   ASSERT_EQ(probe.status, 0) << probe.out;
   const nlohmann::json json = nlohmann::json::parse(probe.out);

@@ -1,4 +1,4 @@
-// docs/new_agent.md's walk-through, compiled: a second agent, written outside agents/ and added
+// docs/extending.md's agent not built on SAC, compiled: a second agent, written outside agents/ and added
 // with one registration line, trained by the same OffPolicyTrainer through the same `train` code
 // path (prepare_run / execute_run) as the shipped SAC.
 //

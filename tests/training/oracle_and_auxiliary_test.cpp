@@ -4,6 +4,8 @@
 // probe's d1 view.
 #include <gtest/gtest.h>
 
+#include "tests/null_agent.h"
+
 #include <cmath>
 #include <random>
 #include <set>
@@ -21,17 +23,6 @@
 
 namespace skipframe {
 namespace {
-
-class NoModelAgent : public Agent {
- public:
-  std::vector<double> act(const Observation&, ActMode) override { return {}; }
-  Metrics update(const TransitionBatch&, std::int64_t) override { return {}; }
-  Metrics update_critic(const TransitionBatch&) override { return {}; }
-  std::vector<std::string> metric_names() const override { return {}; }
-  std::vector<std::string> critic_metric_names() const override { return {}; }
-  void save(const std::string&) const override {}
-  void load(const std::string&) override {}
-};
 
 // A cartpole store with stored labels, filled by `policy` and labelled by the oracle as the
 // trainer does: after every agent step.
@@ -59,19 +50,32 @@ ReplayOptions labelled_options(const EnvSpec& spec, int k) {
   return options;
 }
 
+// A cartpole env to fill a store from, a second one for the oracle to replay windows on, the
+// store with stored labels, and the oracle bound and attached to them.
+struct OracleSetup {
+  explicit OracleSetup(int k)
+      : env(make_env("cartpole-swingup", EnvOptions{})),
+        simulator(make_env("cartpole-swingup", EnvOptions{})),
+        store(labelled_options(env->spec(), k)),
+        oracle(make_relabeler("oracle")) {
+    oracle->bind(agent, "null");
+    oracle->attach({&store, simulator.get()});
+  }
+  std::unique_ptr<DmcEnv> env, simulator;
+  ReplayStore store;
+  testing::NullAgent agent;
+  std::unique_ptr<Relabeler> oracle;
+};
+
 TEST(OracleRelabeler, OnAWindowOneConstantActionExplainsItsLabelIsThatAction) {
-  auto env = make_env("cartpole-swingup", EnvOptions{});
-  auto simulator = make_env("cartpole-swingup", EnvOptions{});
   const int k = 4;
-  ReplayStore store(labelled_options(env->spec(), k));
-  const std::unique_ptr<Relabeler> oracle = make_relabeler("oracle");
-  NoModelAgent agent;
-  oracle->bind(agent, "no_model");
-  oracle->attach({&store, simulator.get()});
+  OracleSetup setup(k);
+  ReplayStore& store = setup.store;
+  Relabeler* oracle = setup.oracle.get();
   // Two agent steps in a row with the same action: every window between them held that action
   // for all K steps, a D1-like window.
   const std::vector<double> held = {0.375, 0.375, -0.625, -0.625, 0.125, 0.125, 0.875, 0.875, -0.25, -0.25};
-  fill_labelled(store, *env, *oracle, k, static_cast<int>(held.size()), [&](int i) { return std::vector<double>{held[i]}; });
+  fill_labelled(store, *setup.env, *oracle, k, static_cast<int>(held.size()), [&](int i) { return std::vector<double>{held[i]}; });
   ASSERT_GT(store.d2_size(), 0);
   EXPECT_EQ(store.next_unlabelled(), store.d2_end_id());  // every window labelled when it closed
   std::vector<std::int64_t> positions;
@@ -92,21 +96,14 @@ TEST(OracleRelabeler, OnAWindowOneConstantActionExplainsItsLabelIsThatAction) {
 }
 
 TEST(OracleRelabeler, OnSwitchingWindowsItBeatsEveryCandidateButTheRecordedSequence) {
-  auto env = make_env("cartpole-swingup", EnvOptions{});
-  auto simulator = make_env("cartpole-swingup", EnvOptions{});
-  const int k = 8;
-  ReplayStore store(labelled_options(env->spec(), k));
-  const std::unique_ptr<Relabeler> oracle = make_relabeler("oracle");
-  NoModelAgent agent;
-  oracle->bind(agent, "no_model");
-  oracle->attach({&store, simulator.get()});
+  OracleSetup setup(8);
   // Hard switches: the action flips sign at every decision, so no window holds one action.
-  fill_labelled(store, *env, *oracle, k, 120, [](int i) { return std::vector<double>{i % 2 == 0 ? 0.8 : -0.6}; });
+  fill_labelled(setup.store, *setup.env, *setup.oracle, 8, 120, [](int i) { return std::vector<double>{i % 2 == 0 ? 0.8 : -0.6}; });
   ProbeOptions options;
   options.samples = 96;
   options.scale = ProbeScale::D2;  // the spread over all of D2, as the oracle's scale tends to
   options.seed = 4;
-  const ProbeResult result = probe_pseudo_actions(store, *simulator, agent, options);
+  const ProbeResult result = probe_pseudo_actions(setup.store, *setup.simulator, setup.agent, options);
   ASSERT_EQ(result.candidates.count("oracle"), 1u);
   const double oracle_error = result.candidates.at("oracle").state_error;
   EXPECT_EQ(result.candidates.at("recorded").state_error, 0.0);

@@ -3,6 +3,8 @@
 // window average, and the trainer logs the probe at its evaluations.
 #include <gtest/gtest.h>
 
+#include "tests/null_agent.h"
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -27,16 +29,7 @@ using testing::fresh_run_dir;
 using testing::read_csv;
 
 // An agent without a model: the probe then compares the model-free candidates only.
-class ModelFreeAgent : public Agent {
- public:
-  std::vector<double> act(const Observation&, ActMode) override { return {}; }
-  Metrics update(const TransitionBatch&, std::int64_t) override { return {}; }
-  Metrics update_critic(const TransitionBatch&) override { return {}; }
-  std::vector<std::string> metric_names() const override { return {}; }
-  std::vector<std::string> critic_metric_names() const override { return {}; }
-  void save(const std::string&) const override {}
-  void load(const std::string&) override {}
-};
+using ModelFreeAgent = testing::NullAgent;
 
 ReplayOptions probe_store_options(const EnvSpec& spec, int k) {
   ReplayOptions options = replay_options_for(spec, k);
