@@ -29,6 +29,7 @@ TEST(PresetCatalog, EveryPresetExpandsToItsExpectedRunsAndEveryRunPrepares) {
   const std::map<std::string, std::size_t> expected = {
       {"base", 6 * 1 * 5},
       {"demo", 3},
+      {"claims-states", 4 * 2 * 5},      // sac_oracle and sac_avg_aux on four tasks
       {"fig4", 6 * 3 * 5},
       {"fig5", 6 * 2 * 5},
       {"fig6", 6 * 3 * 5},
