@@ -6,6 +6,8 @@
 // With --probe state_error|pixel_error, the pseudo-action probe's trend instead (probe_report.h).
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "core/util/env_step_text.h"
 #include "core/util/errors.h"
 #include "experiments/report/learning_curve_plot.h"
@@ -65,7 +67,11 @@ void run_plot(const PlotArgs& args) {
     if (options.max_env_steps == 0) usage_error("--max-env-steps 0: the x axis must end after step 0");
   }
   std::vector<CurveGroup> runs = group_runs(loaded);
-  std::vector<CurveGroup> references = load_reference_files(reference_paths(args.references));
+  std::vector<std::filesystem::path> reference_files = reference_paths(args.references);
+  // A preset's pixel figure is drawn against the peers' curves the repository ships (DrQ-v2's).
+  const bool pixel_runs = std::any_of(loaded.begin(), loaded.end(), [](const RunResult& r) { return r.obs == "pixels"; });
+  if (reference_files.empty() && !args.preset.empty() && pixel_runs) reference_files = default_reference_curves();
+  std::vector<CurveGroup> references = load_reference_files(reference_files);
   if (!args.probe.empty()) {
     runs = probe_curves(runs, args.probe);
     if (runs.empty()) {

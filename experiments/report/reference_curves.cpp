@@ -4,6 +4,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <map>
 #include <set>
 #include <sstream>
@@ -44,15 +45,19 @@ std::string normalize_task_name(const std::string& name) {
 
 std::vector<CurveGroup> load_reference_curves(const std::filesystem::path& csv) {
   const CsvTable table = CsvTable::read(csv);
-  const auto step_column = table.find_column("frame") ? table.find_column("frame") : table.find_column("step");
+  const auto step_column = table.find_column("env_step")  ? table.find_column("env_step")
+                           : table.find_column("frame") ? table.find_column("frame")
+                                                        : table.find_column("step");
   const auto task_column = table.find_column("task") ? table.find_column("task") : table.find_column("env");
-  const auto return_column = table.find_column("episode_reward");
+  const auto return_column =
+      table.find_column("episode_return") ? table.find_column("episode_return") : table.find_column("episode_reward");
   const auto seed_column = table.find_column("seed");
   const auto agent_column = table.find_column("agent");
   if (!step_column || !task_column || !return_column || !seed_column) {
     usage_error(
-        "{} is not a peer score file: expected the columns step,episode_reward,env,seed,agent (drq) or "
-        "frame,episode_reward,task,seed,agent (DrQ-v2), but its header is {}",
+        "{} is not a peer score file: expected the columns agent,task,seed,env_step,episode_return (the shipped "
+        "experiments/reference/*.csv), step,episode_reward,env,seed,agent (drq) or "
+        "frame,episode_reward,task,seed,agent (DrQ-v2's curves), but its header is {}",
         csv.string(), fmt::join(table.header(), ","));
   }
   const std::string fallback_agent = csv.stem().string();
@@ -118,6 +123,13 @@ std::vector<CurveGroup> load_reference_files(const std::vector<std::filesystem::
     return a.task != b.task ? a.task < b.task : a.label < b.label;
   });
   return all;
+}
+
+std::vector<std::filesystem::path> default_reference_curves() {
+  const char* override_dir = std::getenv("SKIPFRAME_REFERENCE_DIR");
+  const std::filesystem::path dir = override_dir != nullptr ? std::filesystem::path(override_dir)
+                                                            : std::filesystem::path(SKIPFRAME_SOURCE_DIR) / "experiments" / "reference";
+  return {dir / "drqv2.csv"};
 }
 
 std::vector<std::filesystem::path> reference_paths(const std::vector<std::string>& arguments) {

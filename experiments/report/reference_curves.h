@@ -1,8 +1,10 @@
 #pragma once
-// Peers' published learning curves (shared/reference/scores/), read into the same CurveGroups as
-// our runs so that one statistic serves both.
+// Peers' published learning curves, read into the same CurveGroups as our runs so that one
+// statistic serves both. The repository ships DrQ-v2's per-seed curves on the eight tasks in
+// experiments/reference/drqv2.csv (default_reference_curves(); NOTICE names the source).
 //
-// Two layouts are read, told apart by their header:
+// Three layouts are read, told apart by their header:
+//   ours (experiments/reference/*.csv):     agent,task,seed,env_step,episode_return
 //   drq (denisyarats/drq/data/*.csv):        step,episode,episode_reward,env,seed,agent
 //   DrQ-v2 (facebookresearch/drqv2/curves):  ,agent,task,seed,frame,episode_reward,hour
 // "step" and "frame" are both env steps; one row is one evaluation of one seed. The agent column
@@ -31,6 +33,10 @@ std::vector<CurveGroup> load_reference_curves(const std::filesystem::path& csv);
 // (drq's PlaNet and Dreamer benchmarks are both "DrQ"), their labels get the file's stem:
 // "DrQ (dmc_planet_bench)".
 std::vector<CurveGroup> load_reference_files(const std::vector<std::filesystem::path>& csvs);
+
+// The shipped peer curves (experiments/reference/drqv2.csv; SKIPFRAME_REFERENCE_DIR overrides the
+// folder): what `plot --preset` draws when no --reference is given.
+std::vector<std::filesystem::path> default_reference_curves();
 
 // The files named by --reference values: each value is one file or several separated by commas.
 std::vector<std::filesystem::path> reference_paths(const std::vector<std::string>& arguments);

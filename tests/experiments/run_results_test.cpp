@@ -344,30 +344,29 @@ TEST(ReferenceCurves, TheSameAgentFromTwoFilesIsLabelledByFile) {
   EXPECT_EQ(groups[1].label, "DrQ (planet)");
 }
 
-// The peers' own files reproduce the numbers method.md §3.3 computed from them with the same rule.
-TEST(ReferenceCurves, ReproducesMethodMdFromTheSharedScoreFiles) {
-  // The project's shared/ folder sits beside its checkout.
-  const fs::path scores = fs::path(SKIPFRAME_SOURCE_DIR).parent_path() / "shared" / "reference" / "scores";
-  if (!fs::exists(scores / "drqv2_cartpole_swingup.csv") || !fs::exists(scores / "dmc_planet_bench.csv")) {
-    GTEST_SKIP() << "the shared reference scores are not on this machine";
+// The DrQ-v2 curves the repository ships give back the numbers docs/reproducing.md quotes from
+// DrQ-v2's published files ("Where the peers' numbers come from"), by the same rule.
+TEST(ReferenceCurves, TheShippedDrqV2CurvesGiveTheQuotedNumbers) {
+  const std::vector<std::filesystem::path> files = default_reference_curves();
+  ASSERT_EQ(files.size(), 1u);
+  ASSERT_TRUE(fs::exists(files[0])) << files[0];
+  const std::vector<CurveGroup> groups = load_reference_curves(files[0]);
+  EXPECT_EQ(groups.size(), 8u);  // the eight tasks
+  const CurveGroup* cartpole = nullptr;
+  for (const CurveGroup& group : groups) {
+    if (group.task == "cartpole-swingup") cartpole = &group;
   }
-  const CurveGroup drqv2 = load_reference_curves(scores / "drqv2_cartpole_swingup.csv").at(0);
+  ASSERT_NE(cartpole, nullptr);
+  EXPECT_EQ(cartpole->method, "DrQ-v2");
   const struct {
     std::int64_t step;
     double mean, std;
-  } drqv2_expected[] = {{100000, 626, 254}, {500000, 846, 17}, {1000000, 865, 15}};
-  for (const auto& expected : drqv2_expected) {
-    const SeedStatistic s = statistic_at(drqv2, expected.step);
-    EXPECT_EQ(s.count, 10) << expected.step;
-    EXPECT_NEAR(s.mean, expected.mean, 0.5) << expected.step;
-    EXPECT_NEAR(s.std, expected.std, 0.5) << expected.step;
-  }
-  for (const CurveGroup& group : load_reference_curves(scores / "dmc_planet_bench.csv")) {
-    if (group.task != "cartpole-swingup") continue;
-    EXPECT_NEAR(statistic_at(group, 100000).mean, 759, 0.5);
-    EXPECT_NEAR(statistic_at(group, 100000).std, 88, 0.5);
-    EXPECT_NEAR(statistic_at(group, 500000).mean, 869, 0.5);
-    EXPECT_NEAR(statistic_at(group, 500000).std, 10, 0.5);
+  } expected[] = {{100000, 626, 254}, {500000, 846, 17}, {1000000, 865, 15}};
+  for (const auto& e : expected) {
+    const SeedStatistic s = statistic_at(*cartpole, e.step);
+    EXPECT_EQ(s.count, 10) << e.step;
+    EXPECT_NEAR(s.mean, e.mean, 0.5) << e.step;
+    EXPECT_NEAR(s.std, e.std, 0.5) << e.step;
   }
 }
 
