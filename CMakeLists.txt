@@ -169,6 +169,9 @@ skipframe_link_registered(skipframe TORCH)
 
 # ---- tests: one GoogleTest binary per tests/<layer>/ folder ----
 enable_testing()
+# The write-failure injector the fault tests load with LD_PRELOAD (tests/support/write_failure_shim.c).
+enable_language(C)
+add_library(skipframe_write_failure_shim SHARED ${CMAKE_SOURCE_DIR}/tests/support/write_failure_shim.c)
 include(GoogleTest)
 file(GLOB SKIPFRAME_TEST_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*)
 foreach(test_dir ${SKIPFRAME_TEST_DIRS})
@@ -200,7 +203,9 @@ foreach(test_dir ${SKIPFRAME_TEST_DIRS})
         target_compile_definitions(test_${layer} PRIVATE SKIPFRAME_CMAKE_COMMAND="${CMAKE_COMMAND}")
       endif()
       if(layer STREQUAL "cli" OR layer STREQUAL "training")
-        add_dependencies(test_${layer} skipframe)  # these tests run the program itself
+        add_dependencies(test_${layer} skipframe skipframe_write_failure_shim)  # these tests run the program itself
+        target_compile_definitions(test_${layer} PRIVATE
+          SKIPFRAME_WRITE_FAILURE_SHIM="$<TARGET_FILE:skipframe_write_failure_shim>")
       endif()
       gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
     endif()

@@ -221,8 +221,16 @@ void FrameStore::load(BinaryFileReader& in) {
         (reference >= 0 && reference < begin_id)) {
       usage_error("{} is corrupt: frame {} has an impossible size or reference", file, begin_id + i);
     }
+    // A reference is an anchor: a raw frame of this file (a decode reads frame_bytes of it).
+    if (reference >= 0 && index_.at_id(reference).size != codec_.frame_bytes()) {
+      usage_error("{} is corrupt: frame {} refers to frame {}, which is not stored raw", file, begin_id + i, reference);
+    }
     in.read(encoded.data(), size);
     push_encoded(encoded.data(), size, reference);
+  }
+  if (group_open && group_anchor >= 0 && (group_anchor < begin_id || group_anchor >= begin_id + count || group_frames < 0 ||
+                     index_.at_id(group_anchor).size != codec_.frame_bytes())) {
+    usage_error("{} is corrupt: its open reference group names frame {}, not a raw frame it holds", file, group_anchor);
   }
   group_open_ = group_open;
   group_anchor_ = group_anchor;

@@ -423,7 +423,6 @@ ReplayStore::SkippedWindow ReplayStore::skipped_window(std::int64_t d2_id) const
   window.first_action.assign(first, first + a);
   window.second_action.assign(second, second + a);
   window.first_weight = transition.first_action_weight;
-  window.reward = transition.reward;
   return window;
 }
 

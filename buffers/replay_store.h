@@ -115,17 +115,15 @@ class ReplayStore {
   // it in TransitionBatch::stored_labels (NaN while unwritten). D2 transitions are addressed here by
   // global id: one per transition ever added, the oldest held is d2_begin_id().
   bool has_stored_labels() const { return options_.stored_labels && has_d2(); }
-  std::int64_t d2_begin_id() const { return d2_.begin_id(); }
   std::int64_t d2_end_id() const { return d2_.end_id(); }
   // The first D2 transition without its label: [next_unlabelled(), d2_end_id()) await one.
   std::int64_t next_unlabelled() const { return std::max(labelled_end_, d2_.begin_id()); }
   // What labelling a D2 transition needs: the frames of o_u and o_{u+K} (physics_state() of each),
-  // its window's two actions, the first's weight (K - l) / K, and its recorded reward sum.
+  // its window's two actions and the first's weight (K - l) / K.
   struct SkippedWindow {
     std::int64_t start_frame = 0, end_frame = 0;
     std::vector<double> first_action, second_action;
     double first_weight = 1.0;
-    double reward = 0.0;
   };
   SkippedWindow skipped_window(std::int64_t d2_id) const;
   // Writes the label of next_unlabelled() (std::logic_error for any other id or size).

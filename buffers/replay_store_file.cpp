@@ -6,6 +6,7 @@
 //   actions    first id, count, then the float32 values
 //   physics    first id, count, then the float64 simulator states kept with the frames
 //   frames     the FrameStore's own section: live frames as encoded, with their references
+#include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
@@ -154,21 +155,45 @@ void ReplayStore::load(const std::filesystem::path& path) {
   }
 }
 
-// Every transition's frames and actions must be in the file: a cheap guard against a file that
-// parses but does not belong together.
+// Every record a sample could index is checked against what the file holds: each transition's
+// frames, actions and offsets, and the open episode's cursor. No byte of a file can then make a
+// later sample read outside the store (the checkpoint's hashes refuse a damaged file before this;
+// these checks hold for any file handed to load()).
 void ReplayStore::check_loaded_references(const std::string& file) const {
   std::int64_t ids[kMaxFrameStack + 1];
   const std::int64_t actions_begin = actions_.begin_id() / options_.action_dim;
   const std::int64_t actions_end = actions_.end_id() / options_.action_dim;
+  const int k = options_.action_repeat;
   for (const FifoRing<Transition>* view : {&d1_, &d2_}) {
-    if (view->empty()) continue;
-    const int second_action = view == &d2_ ? 1 : 0;
-    for (const Transition* transition : {&view->front(), &view->back()}) {
-      frame_ids(*transition, ids);
-      if (ids[0] < frames_.begin_id() || ids[options_.frame_stack] >= frames_.end_id() ||
-          transition->action < actions_begin || transition->action + second_action >= actions_end) {
-        usage_error("{} is corrupt: a transition refers to frames or actions the file does not hold", file);
+    const bool skipped = view == &d2_;
+    const int second_action = skipped ? 1 : 0;
+    for (std::size_t i = 0; i < view->size(); ++i) {
+      const Transition& t = (*view)[i];
+      const bool offsets_valid = t.frames_into_episode >= 0 && t.next_frame_offset >= 1 &&
+                                 t.next_frame_offset <= std::max(k, 1) && t.env_step >= 0 &&
+                                 t.first_action_weight > 0.0f && t.first_action_weight <= 1.0f &&
+                                 std::isfinite(t.reward);
+      if (!offsets_valid) {
+        usage_error("{} is corrupt: {} transition {} has impossible offsets, weight or reward", file, to_string(skipped ? ReplayView::D2 : ReplayView::D1), i);
       }
+      frame_ids(t, ids);
+      for (int j = 0; j <= options_.frame_stack; ++j) {
+        if (ids[j] < frames_.begin_id() || ids[j] >= frames_.end_id()) {
+          usage_error("{} is corrupt: {} transition {} refers to frame {}, which the file does not hold ([{}, {}))", file,
+                      to_string(skipped ? ReplayView::D2 : ReplayView::D1), i, ids[j], frames_.begin_id(), frames_.end_id());
+        }
+      }
+      if (t.action < actions_begin || t.action + second_action >= actions_end) {
+        usage_error("{} is corrupt: {} transition {} refers to an action the file does not hold", file,
+                    to_string(skipped ? ReplayView::D2 : ReplayView::D1), i);
+      }
+    }
+  }
+  if (episode_.open) {
+    if (episode_.decision_frame < frames_.begin_id() || episode_.decision_frame >= frames_.end_id() ||
+        episode_.decision_frames_into_episode < 0 || oldest_frame(episode_.decision_frame, episode_.decision_frames_into_episode) < frames_.begin_id() ||
+        (episode_.window_action >= 0 && (episode_.window_action < actions_begin || episode_.window_action >= actions_end))) {
+      usage_error("{} is corrupt: its open episode refers to frames or actions the file does not hold", file);
     }
   }
 }

@@ -15,10 +15,12 @@ void check_window_arrays(const TransitionBatch& batch, const char* who);
 
 // Coordinate `dim` of row `row`'s window average, in double: for K a power of two both products
 // are exact, so a float result is the window formula rounded once.
+inline double window_average(double first_weight, double first, double second) {
+  return first_weight * first + (1.0 - first_weight) * second;
+}
 inline double window_average(const TransitionBatch& batch, int row, int dim) {
-  const double w = batch.window_first_weights[row];
   const int k = row * batch.action_dim + dim;
-  return w * batch.window_first_actions[k] + (1.0 - w) * batch.window_second_actions[k];
+  return window_average(batch.window_first_weights[row], batch.window_first_actions[k], batch.window_second_actions[k]);
 }
 
 // Every row's window average, [B, action_dim] as float.

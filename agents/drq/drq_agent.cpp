@@ -51,6 +51,7 @@ class DrqAgent : public SacAgent {
     while (static_cast<int>(draws.size()) < std::max(k_, m_)) draws.push_back(inputs(batch, Transform::Augment, true));
     const std::int64_t b = first.reward.size(0);
     const auto stacked = [&draws](int count, torch::Tensor Inputs::*field) {
+      if (count == 1) return draws[0].*field;  // as it is (its NHWC layout included)
       std::vector<torch::Tensor> parts;
       for (int i = 0; i < count; ++i) parts.push_back(draws[i].*field);
       return torch::cat(parts, 0);

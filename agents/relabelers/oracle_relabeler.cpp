@@ -62,7 +62,7 @@ class OracleRelabeler : public Relabeler {
       const double* start_state = store->physics_state(window.start_frame);
       start.assign(start_state, start_state + spec.physics_state_dim);
       for (int d = 0; d < spec.action_dim; ++d) {
-        initial[d] = window.first_weight * window.first_action[d] + (1.0 - window.first_weight) * window.second_action[d];
+        initial[d] = window_average(window.first_weight, window.first_action[d], window.second_action[d]);
       }
       store->set_stored_label(id, best_constant_action(*physics, start, end_state, scale.data(),
                                                        store->options().action_repeat, initial));

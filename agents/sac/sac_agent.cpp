@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <cstring>
+#include <sstream>
 #include <stdexcept>
 
 #include "agents/nn/conv_trunk.h"
@@ -22,8 +22,10 @@
 #include "agents/nn/weight_init.h"
 #include "augment/augmentation.h"
 #include "augment/augmentation_registry.h"
+#include "core/util/atomic_file.h"
 #include "core/util/errors.h"
 #include "core/util/phase_profile.h"
+#include "core/util/process_memory.h"
 
 namespace skipframe {
 
@@ -68,6 +70,20 @@ SacAgent::SacAgent(const AgentContext& context, const SacConfig& config)
     : context_(context), config_(config), device_(resolve_device(context.device)) {
   validate(config_);
   if (context_.action_dim < 1) usage_error("agent: action_dim = {} (expected >= 1)", context_.action_dim);
+  {
+    // The MLPs' weights dominate at large widths: the critic's two Q heads and their targets, the
+    // actor; each with a gradient and two Adam moments. Refused before allocating, by name.
+    const double h = config_.hidden_dim, f = config_.feature_dim, a = context_.action_dim;
+    const double q_head = (f + a) * h + h * h + h;
+    const double parameters = 4 * q_head + f * h + h * h + 2 * a * h;
+    const double bytes = parameters * sizeof(float) * 4;
+    const std::int64_t available = available_memory_bytes();
+    if (available > 0 && bytes > static_cast<double>(available)) {
+      usage_error("agent.hidden_dim = {} needs about {:.1f} GB for the networks and their optimizer state; this "
+                  "machine has {:.1f} GB available",
+                  config_.hidden_dim, bytes / 1e9, available / 1e9);
+    }
+  }
   if (context_.channels < 1) usage_error("agent: observation channels = {} (expected >= 1)", context_.channels);
 
   at::Generator init_generator = at::make_generator<at::CPUGeneratorImpl>(stream_seed(context_.seed, 0));
@@ -307,7 +323,7 @@ void SacAgent::shared_idm_critic_step(const Inputs& in, bool joint, MetricsColle
   metrics.add("critic_target_q", target.mean());
 }
 
-void SacAgent::actor_and_alpha_step(const torch::Tensor& obs, MetricsCollector& metrics) {
+torch::Tensor SacAgent::actor_step(const torch::Tensor& obs, MetricsCollector& metrics) {
   const ScopedPhase phase("actor");
   // One trunk forward serves the actor's and the critic's heads: the reference runs the tied convs
   // twice on the same input with the same weights. Both are detached there; the critic's head
@@ -327,16 +343,19 @@ void SacAgent::actor_and_alpha_step(const torch::Tensor& obs, MetricsCollector& 
   const std::vector<torch::Tensor> grads = torch::autograd::grad({loss}, actor_parameters_);
   for (std::size_t i = 0; i < grads.size(); ++i) actor_parameters_[i].mutable_grad() = grads[i];
   actor_optimizer_->step();
+  metrics.add("actor_loss", loss);
+  metrics.add("alpha", alpha);
+  metrics.add("actor_entropy", -sample.log_prob.mean());
+  return sample.log_prob;
+}
 
-  const torch::Tensor alpha_loss = temperature_loss(log_alpha_, sample.log_prob, target_entropy_);
+void SacAgent::temperature_step(const torch::Tensor& log_prob, MetricsCollector& metrics) {
+  const ScopedPhase phase("actor");
+  const torch::Tensor alpha_loss = temperature_loss(log_alpha_, log_prob, target_entropy_);
   alpha_optimizer_->zero_grad();
   alpha_loss.backward();
   alpha_optimizer_->step();
-
-  metrics.add("actor_loss", loss);
   metrics.add("alpha_loss", alpha_loss);
-  metrics.add("alpha", alpha);
-  metrics.add("actor_entropy", -sample.log_prob.mean());
   metrics.add("target_entropy", target_entropy_);
 }
 
@@ -355,13 +374,15 @@ Metrics SacAgent::update(const TransitionBatch& batch, std::int64_t update_index
   const Inputs in = inputs(batch, Transform::Augment, true);
   if (!idm_) {
     critic_step(batch, in, metrics);
-  } else if (config_.idm_update == "sequential") {
+  } else if (config_.idm_update == "sequential" || !critic_step_is_sac()) {
+    // A variant's own critic step runs after the IDM step: the shared and joint passes below
+    // compute SAC's target inline and would stand in for it (a variant refuses those modes).
     idm_step(in, metrics);
     critic_step(batch, in, metrics);
   } else {
     shared_idm_critic_step(in, config_.idm_update == "joint", metrics);
   }
-  if (update_index % config_.actor_update_freq == 0) actor_and_alpha_step(in.obs, metrics);
+  if (update_index % config_.actor_update_freq == 0) temperature_step(actor_step(in.obs, metrics), metrics);
   if (update_index % config_.critic_target_update_freq == 0) update_targets();
   ++full_updates_;
   metrics.add("batch_reward", in.reward.mean());
@@ -503,7 +524,15 @@ void SacAgent::save(const std::string& path) const {
   writer.archive().write("layout", layout_tensor());
   // Visiting is shared with load(); the writer only reads what it is shown.
   const_cast<SacAgent*>(this)->visit_state(writer);
-  writer.archive().save_to(path);
+  // Serialised in memory, then written by the checked path: LibTorch's own file writer throws
+  // from a destructor when the disk fills, which ends the process instead of reporting it.
+  std::ostringstream bytes;
+  try {
+    writer.archive().save_to(bytes);
+  } catch (const c10::Error& e) {
+    usage_error("cannot serialise the agent for '{}': {}", path, e.what_without_backtrace());
+  }
+  write_file_atomically(path, bytes.str());
 }
 
 void SacAgent::load(const std::string& path) {

@@ -14,7 +14,7 @@
 //
 // The steps are building blocks a variant reuses: a subclass overrides critic_step() to change
 // how the critic learns (DrQ averages its target and loss over augmentations, agents/drq/) and
-// keeps everything else; td_target(), regress_critic(), actor_and_alpha_step(),
+// keeps everything else; td_target(), regress_critic(), actor_step(), temperature_step(),
 // update_targets() and the state listing visit_state() (one symmetric save/load) are its parts.
 #include <ATen/core/Generator.h>
 #include <torch/optim/adam.h>
@@ -110,7 +110,10 @@ class SacAgent : public Agent, public InverseDynamicsAgent {
                       MetricsCollector& metrics);
   // Backward and step of an already computed critic loss (a variant's own objective).
   void step_critic(const torch::Tensor& loss);
-  void actor_and_alpha_step(const torch::Tensor& obs, MetricsCollector& metrics);
+  // The actor's step on the detached trunk features; returns the sampled actions' log-probabilities,
+  // which the temperature step after it reads.
+  torch::Tensor actor_step(const torch::Tensor& obs, MetricsCollector& metrics);
+  void temperature_step(const torch::Tensor& log_prob, MetricsCollector& metrics);
   void update_targets();
   void count_critic_update() { ++critic_updates_; }
 
@@ -122,8 +125,6 @@ class SacAgent : public Agent, public InverseDynamicsAgent {
   virtual std::vector<std::string> extra_metric_names() const { return {}; }
 
   Critic& online_critic() { return *critic_; }
-  Critic& target_critic() { return *critic_target_; }
-  Actor& policy() { return *actor_; }
 
  private:
   torch::Tensor observation_pair(const TransitionBatch& batch, Transform transform);

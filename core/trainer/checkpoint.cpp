@@ -14,6 +14,7 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
+#include <set>
 #include <vector>
 
 #include <fmt/format.h>
@@ -30,6 +31,9 @@ constexpr char kManifest[] = "MANIFEST.json";
 constexpr char kCheckpoint[] = "checkpoint";
 constexpr char kOldCheckpoint[] = "checkpoint.old";
 constexpr char kTemporaryPrefix[] = "checkpoint.tmp-";
+// Locked by the process that trains into a run directory; never renamed or replaced, so the lock
+// holds whatever happens to the files beside it (config.toml is replaced atomically).
+constexpr char kLockFile[] = ".lock";
 
 constexpr std::uint64_t kMultiplier = 0x9E3779B97F4A7C15ull;
 
@@ -88,6 +92,12 @@ std::uint64_t hash_file(const fs::path& path) {
 
 std::string manifest_hash(const fs::path& path) { return fmt::format("{:016x}", hash_file(path)); }
 
+std::string text_hash(const std::string& text) {
+  std::uint64_t h = mix(text.size());
+  for (const unsigned char c : text) h = (h ^ c) * kMultiplier;
+  return fmt::format("{:016x}", mix(h));
+}
+
 void sync_path(const fs::path& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) usage_error("cannot open {} to flush it: {}", path.string(), std::strerror(errno));
@@ -121,6 +131,8 @@ std::uint64_t write_checkpoint(const fs::path& run_dir, const std::function<void
       files.push_back({{"name", file.filename().string()}, {"bytes", bytes}, {"hash", manifest_hash(file)}});
     }
     manifest["files"] = files;
+    // The manifest vouches for itself too: a flipped byte in it is refused like one in a file.
+    manifest["manifest_hash"] = text_hash(manifest.dump());
     write_file_atomically(temporary / kManifest, manifest.dump(2) + "\n");  // fsyncs the file and the directory
     sync_path(temporary);
 
@@ -139,6 +151,8 @@ std::uint64_t write_checkpoint(const fs::path& run_dir, const std::function<void
       sync_path(run_dir);
       fs::remove_all(old);
     }
+    // A checkpoint.old a resume started from (the fallback above was cut short) is superseded now.
+    fs::remove_all(run_dir / kOldCheckpoint);
     sync_path(run_dir);
     return total;
   } catch (const fs::filesystem_error& e) {
@@ -168,9 +182,20 @@ nlohmann::json read_checkpoint_manifest(const fs::path& checkpoint_dir) {
       !manifest.contains("files") || !manifest["files"].is_array()) {
     usage_error("{} is corrupt: its manifest lacks the format or the file list", checkpoint_dir.string());
   }
-  if (manifest["format"].get<int>() != kCheckpointDirectoryFormat) {
-    usage_error("{} has checkpoint format {}; this build reads format {}", checkpoint_dir.string(),
-                manifest["format"].get<int>(), kCheckpointDirectoryFormat);
+  const int format = manifest["format"].get<int>();
+  if (format < 1 || format > kCheckpointDirectoryFormat) {
+    usage_error("{} has checkpoint format {}; this build reads formats 1 to {}", checkpoint_dir.string(), format,
+                kCheckpointDirectoryFormat);
+  }
+  if (format >= 2) {
+    if (!manifest.contains("manifest_hash") || !manifest["manifest_hash"].is_string()) {
+      usage_error("{} is corrupt: its manifest has no hash of its own", checkpoint_dir.string());
+    }
+    nlohmann::ordered_json body = nlohmann::ordered_json::parse(read_text_file(manifest_path));
+    body.erase("manifest_hash");
+    if (text_hash(body.dump()) != manifest["manifest_hash"].get<std::string>()) {
+      usage_error("{} is corrupt: its manifest does not match its own hash", checkpoint_dir.string());
+    }
   }
   return manifest;
 }
@@ -179,7 +204,7 @@ bool has_checkpoint(const fs::path& run_dir) {
   return fs::exists(run_dir / kCheckpoint) || fs::exists(run_dir / kOldCheckpoint);
 }
 
-std::optional<fs::path> find_checkpoint(const fs::path& run_dir) {
+std::optional<fs::path> find_checkpoint(const fs::path& run_dir, const std::vector<std::string>& required_files) {
   fs::path dir = run_dir / kCheckpoint;
   if (!fs::exists(dir)) {
     // Only the two-rename fallback of write_checkpoint leaves checkpoint.old without checkpoint.
@@ -187,6 +212,20 @@ std::optional<fs::path> find_checkpoint(const fs::path& run_dir) {
     if (!fs::exists(dir)) return std::nullopt;
   }
   const nlohmann::json manifest = read_checkpoint_manifest(dir);
+  // Every file of the directory is listed, and every file a checkpoint must have is there.
+  std::set<std::string> listed;
+  for (const auto& file : manifest["files"]) {
+    if (file.is_object() && file.contains("name") && file["name"].is_string()) listed.insert(file["name"].get<std::string>());
+  }
+  for (const std::string& name : required_files) {
+    if (listed.count(name) == 0) usage_error("{} is incomplete: its manifest does not list {}", dir.string(), name);
+  }
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name != kManifest && listed.count(name) == 0) {
+      usage_error("{} is corrupt: {} is there but its manifest does not list it", dir.string(), name);
+    }
+  }
   for (const auto& file : manifest["files"]) {
     if (!file.is_object() || !file.contains("name") || !file["name"].is_string() || !file.contains("bytes") ||
         !file.contains("hash")) {
@@ -221,8 +260,8 @@ void remove_checkpoint_temporaries(const fs::path& run_dir) {
 }
 
 RunDirectoryLock::RunDirectoryLock(const fs::path& run_dir) {
-  const fs::path file = run_dir / "config.toml";
-  fd_ = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  const fs::path file = run_dir / kLockFile;
+  fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) usage_error("cannot lock {}: {}", file.string(), std::strerror(errno));
   // A few tries: a `sweep` checking whether the run is in use holds a shared lock for an instant.
   constexpr int kTries = 20;
@@ -237,7 +276,7 @@ RunDirectoryLock::RunDirectoryLock(const fs::path& run_dir) {
 }
 
 bool run_directory_in_use(const fs::path& run_dir) {
-  const fs::path file = run_dir / "config.toml";
+  const fs::path file = run_dir / kLockFile;
   const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return false;
   const bool held = ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;

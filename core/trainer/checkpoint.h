@@ -20,17 +20,24 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 namespace skipframe {
 
-inline constexpr int kCheckpointDirectoryFormat = 1;
+// 2: the manifest carries a hash of itself (format 1 is still read).
+inline constexpr int kCheckpointDirectoryFormat = 2;
+
+// The files a training checkpoint must hold (agent, replay store, trainer state, settings).
+inline const std::vector<std::string> kCheckpointFiles = {"agent.pt", "config.toml", "replay.bin", "trainer.bin"};
 
 // 64-bit hash of a file's bytes (not cryptographic: it catches truncation and corruption).
 std::uint64_t hash_file(const std::filesystem::path& path);
 // hash_file as MANIFEST.json lists it: 16 lower-case hex digits.
 std::string manifest_hash(const std::filesystem::path& path);
+// The same hash of a string (the manifest's hash of itself).
+std::string text_hash(const std::string& text);
 
 // fsync a file or a directory (UsageError naming it when that fails).
 void sync_path(const std::filesystem::path& path);
@@ -44,7 +51,9 @@ std::uint64_t write_checkpoint(const std::filesystem::path& run_dir,
 // The run's complete checkpoint directory, verified against its manifest; nullopt when the run has
 // none (temporary directories never count). A checkpoint that is present but incomplete or
 // corrupt is a UsageError naming what is wrong: it is never loaded, and never silently skipped.
-std::optional<std::filesystem::path> find_checkpoint(const std::filesystem::path& run_dir);
+// Every file in the directory must be listed and `required_files` must all be there.
+std::optional<std::filesystem::path> find_checkpoint(const std::filesystem::path& run_dir,
+                                                     const std::vector<std::string>& required_files = kCheckpointFiles);
 
 // Whether the run has a checkpoint directory at all (complete or not; temporaries never count).
 bool has_checkpoint(const std::filesystem::path& run_dir);
@@ -55,8 +64,9 @@ nlohmann::json read_checkpoint_manifest(const std::filesystem::path& checkpoint_
 // Removes RUN/checkpoint.tmp-* left behind by a killed process (call only while holding the lock).
 void remove_checkpoint_temporaries(const std::filesystem::path& run_dir);
 
-// An exclusive advisory lock (flock) on RUN/config.toml for as long as the object lives, so two
-// processes never train into one run directory. A lock held for more than a second is a
+// An exclusive advisory lock (flock) on RUN/.lock for as long as the object lives, so two
+// processes never train into one run directory. It is taken before anything else is written
+// there, on a file nothing renames. A lock held for more than a second is a
 // UsageError (shorter holds are run_directory_in_use's checks, waited out); the kernel releases
 // it when the process dies, however it dies.
 class RunDirectoryLock {
@@ -71,7 +81,7 @@ class RunDirectoryLock {
 };
 
 // Whether another process holds RUN's RunDirectoryLock, i.e. is training into RUN now: false when
-// RUN/config.toml is missing. It takes a shared lock for an instant, which a RunDirectoryLock being
+// RUN/.lock is missing. It takes a shared lock for an instant, which a RunDirectoryLock being
 // taken at that moment waits out.
 bool run_directory_in_use(const std::filesystem::path& run_dir);
 

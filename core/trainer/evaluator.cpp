@@ -54,7 +54,11 @@ EvaluationResult evaluate(Agent& agent, Env& env, int action_repeat, int frame_s
   }
   EvaluationResult result;
   result.episodes = episodes;
-  if (returns.empty()) return result;
+  if (returns.empty()) {
+    // No episode: no return, rather than a 0 that reads like one.
+    result.return_mean = result.return_std = result.return_min = result.return_max = std::nan("");
+    return result;
+  }
   result.return_mean = std::accumulate(returns.begin(), returns.end(), 0.0) / returns.size();
   double squares = 0.0;
   for (double r : returns) squares += (r - result.return_mean) * (r - result.return_mean);

@@ -10,7 +10,6 @@
 #include "agents/api/agent.h"
 #include "core/util/video_writer.h"
 #include "envs/action_repeat.h"
-#include "envs/dmc_env.h"
 
 namespace skipframe {
 

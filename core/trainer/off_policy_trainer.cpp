@@ -590,7 +590,9 @@ void OffPolicyTrainer::restore() {
     c.best_eval_return = in.get_double("counters.best_eval_return");
     c.wall_before = in.get_double("counters.wall_before");
     const std::int64_t eval_rows = in.get_int("counters.eval_rows"), train_rows = in.get_int("counters.train_rows");
-    if (c.env_steps < 0 || c.env_steps > s.env_steps || c.agent_steps < 0 || eval_rows < 0 || train_rows < 0) {
+    // The last agent step may overshoot the budget by up to K - 1 env steps (504 of 500 at K = 8).
+    if (c.env_steps < 0 || c.env_steps >= s.env_steps + s.action_repeat || c.agent_steps < 0 || eval_rows < 0 ||
+        train_rows < 0) {
       usage_error("{} is corrupt: its counters (env step {}, agent step {}) are outside this run's budget of {}", file,
                   c.env_steps, c.agent_steps, s.env_steps);
     }
@@ -665,6 +667,12 @@ void OffPolicyTrainer::restore() {
   // Now the directory: drop what a killed process left behind, then cut the logs back to the rows
   // the checkpoint had written.
   remove_checkpoint_temporaries(run_dir_);
+  // A checkpoint.old resumed from (a checkpoint write cut short between its two renames) becomes
+  // the checkpoint again, rather than a second full copy kept for good.
+  if (dir.filename() == "checkpoint.old" && !std::filesystem::exists(run_dir_ / "checkpoint")) {
+    std::filesystem::rename(dir, run_dir_ / "checkpoint");
+    sync_path(run_dir_);
+  }
   std::error_code ignored;
   if (std::filesystem::is_directory(run_dir_ / "videos")) {
     for (const auto& entry : std::filesystem::directory_iterator(run_dir_ / "videos", ignored)) {

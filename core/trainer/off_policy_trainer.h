@@ -143,8 +143,9 @@ class OffPolicyTrainer {
   void start_episode();  // resets the env from its generator and starts the episode everywhere
   void write_train_row();
   void run_evaluation();
-  void run_hooks();
-  void adopt_train_header(const std::filesystem::path& file);  // every hook's values for this evaluation step into hook_row_
+  void run_hooks();  // every hook's values for this evaluation step into hook_row_
+  // On resume: train.csv keeps the columns it was begun with (file_columns_, column_source_).
+  void adopt_train_header(const std::filesystem::path& file);
   void print_progress();
   void write_summary();
   double wall_seconds() const { return counters_.wall_before + wall_.seconds(); }

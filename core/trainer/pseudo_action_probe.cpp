@@ -13,6 +13,7 @@
 #include "buffers/uniform_index.h"
 #include "buffers/window_average.h"
 #include "core/util/errors.h"
+#include "core/util/process_memory.h"
 #include "envs/constant_action_search.h"
 
 namespace skipframe {
@@ -238,7 +239,8 @@ std::map<std::string, CandidateError> probe_d1(ReplayStore& store, PhysicsReplay
   const int a = store.options().action_dim;
   const int n = options.samples;
   const int coordinates = spec.physics_qpos_dim + spec.physics_qvel_dim;
-  ViewSamples samples = draw_samples(store, ReplayView::D1, store.d1_size(), n, options.scale, coordinates, generator);
+  const std::int64_t population = options.d1_oldest > 0 ? std::min(options.d1_oldest, store.d1_size()) : store.d1_size();
+  ViewSamples samples = draw_samples(store, ReplayView::D1, population, n, options.scale, coordinates, generator);
   std::vector<LabelSource> sources = label_sources(store, env, agent, options, /*canonical=*/true);
   std::vector<std::vector<float>> labels;
   for (LabelSource& source : sources) {
@@ -350,6 +352,16 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, PhysicsReplay& env, Agent& 
   if (options.d2_oldest < 0 || options.d2_oldest > store.d2_size()) {
     usage_error("probe d2_oldest = {} is out of range: D2 holds {} transitions (0 draws from all of them)",
                 options.d2_oldest, store.d2_size());
+  }
+  {
+    // The samples' batch holds two stacks a sample: refused by name before it is allocated.
+    const ReplayOptions& layout = store.options();
+    const double bytes = static_cast<double>(options.samples) * 2.0 * layout.frame_stack * layout.frame_bytes();
+    const std::int64_t available = available_memory_bytes();
+    if (available > 0 && bytes > 0.5 * static_cast<double>(available)) {
+      usage_error("probe samples = {} needs about {:.1f} GB for its transitions; this machine has {:.1f} GB available",
+                  options.samples, bytes / 1e9, available / 1e9);
+    }
   }
   const std::int64_t population = options.d2_oldest > 0 ? options.d2_oldest : store.d2_size();
   const EnvSpec& spec = env.spec();

@@ -65,6 +65,7 @@ struct ProbeOptions {
   // Draw only from the d2_oldest oldest D2 transitions held (0: from all of them). While nothing
   // has left the D2 ring, that is exactly what D2 held when it had d2_oldest transitions.
   std::int64_t d2_oldest = 0;
+  std::int64_t d1_oldest = 0;  // the same for the d1 view's draws from D1
   // false: no candidate whose labels come from a model that trains on (an IDM): probing an
   // earlier env step from a later checkpoint cannot give that step's labels back.
   bool include_trained_labels = true;

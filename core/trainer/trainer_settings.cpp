@@ -24,7 +24,7 @@ SettingsTable<TrainerSettings> build_table() {
       },
       [](const S& s) { return s.task; }, "the task");
   table.add_custom(
-      "run.method", "string", "a method from `skipframe methods` (sac, sac_avg, sac_idm, ...)",
+      "run.method", "string", "a method from `skipframe methods`",
       [](S& s, const std::string& text) {
         s.method = settings_text::unquote(text);
         return !s.method.empty();
@@ -41,7 +41,7 @@ SettingsTable<TrainerSettings> build_table() {
       },
       [](const S& s) { return s.variant; }, "a label for sweeps; empty for none");
   table.add("run.eval_every", &S::eval_every, 1, 2000000000, "env steps between evaluations");
-  table.add("run.eval_episodes", &S::eval_episodes, 0, 1000, "episodes per evaluation (mean action)");
+  table.add("run.eval_episodes", &S::eval_episodes, 0, 1000, "episodes per evaluation (mean action); 0 = none (eval.csv then records nan, not a return)");
   table.add("run.log_every", &S::log_every, 1, 2000000000, "env steps between train.csv rows");
   table.add("run.threads", &S::threads, 1, 256, "LibTorch intra-op threads");
   table.add_custom(
@@ -114,7 +114,7 @@ TrainerSettings trainer_settings_from(const Config& config) {
     bool method_key = false;
     for (const char* section : kMethodSections) method_key = method_key || key.rfind(std::string(section) + ".", 0) == 0;
     if (method_key) continue;
-    trainer_settings().set(settings, key, settings_text::unquote(config.value_text(key)));
+    trainer_settings().set(settings, key, config.value_text(key));
   }
   return settings;
 }
@@ -125,6 +125,7 @@ void write_trainer_settings(const TrainerSettings& settings, Config& config) {
     const std::string& value = description.default_value;
     if (description.type == "int") config.set_int(key, std::stoll(value));
     else if (description.type == "bool") config.set_bool(key, value == "true");
+    else if (description.type == "float") config.set_double(key, std::stod(value));
     else config.set_string(key, value);
   }
 }

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstring>
 
+#include "core/util/checked_write.h"
 #include "core/util/errors.h"
 
 namespace skipframe {
@@ -19,29 +20,46 @@ constexpr std::size_t kStreamBufferBytes = 1 << 20;
 
 BinaryFileWriter::BinaryFileWriter(const std::filesystem::path& path)
     : path_(path), temporary_(path.string() + ".tmp." + std::to_string(::getpid())) {
-  file_ = std::fopen(temporary_.c_str(), "wb");
-  if (file_ == nullptr) usage_error("cannot write {}: {}", temporary_.string(), std::strerror(errno));
-  std::setvbuf(file_, nullptr, _IOFBF, kStreamBufferBytes);
+  fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) usage_error("cannot write {}: {}", path_.string(), std::strerror(errno));
+  buffer_.reserve(kStreamBufferBytes);
 }
 
 BinaryFileWriter::~BinaryFileWriter() {
-  if (file_ != nullptr) {
-    std::fclose(file_);
+  if (fd_ >= 0) {
+    ::close(fd_);
     ::unlink(temporary_.c_str());
   }
 }
 
-void BinaryFileWriter::fail(const char* what) {
-  const int saved = errno;
-  std::fclose(file_);
-  file_ = nullptr;
+void BinaryFileWriter::fail(const UsageError& error) {
+  ::close(fd_);
+  fd_ = -1;
   ::unlink(temporary_.c_str());
-  usage_error("cannot {} {}: {}", what, temporary_.string(), std::strerror(saved));
+  throw error;
+}
+
+void BinaryFileWriter::flush_buffer() {
+  try {
+    write_all(fd_, buffer_, path_);
+  } catch (const UsageError& error) {
+    fail(error);
+  }
+  buffer_.clear();
 }
 
 void BinaryFileWriter::write(const void* data, std::size_t bytes) {
-  if (file_ == nullptr) throw std::logic_error("BinaryFileWriter: write after commit");
-  if (bytes > 0 && std::fwrite(data, 1, bytes, file_) != bytes) fail("write");
+  if (fd_ < 0) throw std::logic_error("BinaryFileWriter: write after commit");
+  if (buffer_.size() + bytes > kStreamBufferBytes) flush_buffer();
+  if (bytes >= kStreamBufferBytes) {
+    try {
+      write_all(fd_, std::string_view(static_cast<const char*>(data), bytes), path_);
+    } catch (const UsageError& error) {
+      fail(error);
+    }
+    return;
+  }
+  buffer_.append(static_cast<const char*>(data), bytes);
 }
 
 void BinaryFileWriter::write_string(const std::string& text) {
@@ -50,26 +68,26 @@ void BinaryFileWriter::write_string(const std::string& text) {
 }
 
 void BinaryFileWriter::commit() {
-  if (file_ == nullptr) throw std::logic_error("BinaryFileWriter: committed twice");
-  if (std::fflush(file_) != 0 || ::fsync(::fileno(file_)) != 0) fail("flush");
-  if (std::fclose(file_) != 0) {
-    file_ = nullptr;
-    ::unlink(temporary_.c_str());
-    usage_error("cannot close {}: {}", temporary_.string(), std::strerror(errno));
+  if (fd_ < 0) throw std::logic_error("BinaryFileWriter: committed twice");
+  flush_buffer();
+  try {
+    sync_fd(fd_, path_);
+  } catch (const UsageError& error) {
+    fail(error);
   }
-  file_ = nullptr;
+  if (::close(fd_) != 0) {
+    fd_ = -1;
+    ::unlink(temporary_.c_str());
+    usage_error("cannot write {}: {}", path_.string(), std::strerror(errno));
+  }
+  fd_ = -1;
   if (::rename(temporary_.c_str(), path_.c_str()) != 0) {
     const int saved = errno;
     ::unlink(temporary_.c_str());
     usage_error("cannot rename {} to {}: {}", temporary_.string(), path_.string(), std::strerror(saved));
   }
   // Make the rename itself durable.
-  const std::filesystem::path directory = path_.has_parent_path() ? path_.parent_path() : ".";
-  const int dir_fd = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dir_fd >= 0) {
-    ::fsync(dir_fd);
-    ::close(dir_fd);
-  }
+  sync_directory(path_.parent_path());
 }
 
 BinaryFileReader::BinaryFileReader(const std::filesystem::path& path) : path_(path) {

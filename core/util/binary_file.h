@@ -13,6 +13,8 @@
 #include <string>
 #include <type_traits>
 
+#include "core/util/errors.h"
+
 namespace skipframe {
 
 class BinaryFileWriter {
@@ -34,11 +36,13 @@ class BinaryFileWriter {
   void commit();
 
  private:
-  [[noreturn]] void fail(const char* what);
+  [[noreturn]] void fail(const UsageError& error);
+  void flush_buffer();  // checked writes of the buffered bytes (core/util/checked_write.h)
 
   std::filesystem::path path_;
   std::filesystem::path temporary_;
-  std::FILE* file_ = nullptr;
+  int fd_ = -1;
+  std::string buffer_;  // written out in large pieces: a checkpoint is many small records
 };
 
 class BinaryFileReader {

@@ -127,17 +127,32 @@ Config Config::parse(std::string_view toml_text, const std::string& source) {
   return config;
 }
 
+std::string read_settings_file(const std::filesystem::path& file) {
+  std::error_code error;
+  if (!std::filesystem::exists(file, error)) usage_error("cannot read settings file {}: no such file", file.string());
+  if (!std::filesystem::is_regular_file(file, error)) {
+    usage_error("cannot read settings file {}: it is not a regular file (a directory or a device?)", file.string());
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) usage_error("cannot read settings file {}", file.string());
+  // Bounded: a settings file is a few kilobytes; whatever is larger is not one.
+  std::string text(kMaxSettingsFileBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxSettingsFileBytes) {
+    usage_error("settings file {} is larger than {} bytes: not a settings file", file.string(), kMaxSettingsFileBytes);
+  }
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) usage_error("settings file {} is empty", file.string());
+  return text;
+}
+
 Config Config::load_file(const std::filesystem::path& file, const std::vector<std::filesystem::path>& search_dirs) {
   std::vector<std::filesystem::path> chain;  // child first
   std::set<std::string> seen;
   std::filesystem::path current = file;
   std::vector<Config> layers;
   while (true) {
-    std::ifstream in(current);
-    if (!in) usage_error("cannot read preset file {}", current.string());
-    std::stringstream text;
-    text << in.rdbuf();
-    Config layer = parse(text.str(), current.string());
+    Config layer = parse(read_settings_file(current), current.string());
     const std::string canonical = std::filesystem::weakly_canonical(current).string();
     if (!seen.insert(canonical).second) usage_error("preset {} extends itself (a cycle through {})", file.string(), canonical);
     const bool has_parent = layer.contains("extends");

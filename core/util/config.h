@@ -75,6 +75,11 @@ class Config {
   std::unique_ptr<Tree> tree_;
 };
 
+// A settings file's text: a regular file of at most kMaxSettingsFileBytes that is not empty
+// (UsageError naming it otherwise: a directory, a device such as /dev/zero, an empty file).
+inline constexpr std::size_t kMaxSettingsFileBytes = 1 << 20;
+std::string read_settings_file(const std::filesystem::path& file);
+
 // Refuses keys outside `allowed` (dotted keys, or "prefix.*" for a whole table) with an error that
 // names the key and the closest allowed one.
 void check_known_keys(const Config& config, const std::vector<std::string>& allowed, const std::string& source);

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/util/atomic_file.h"
+#include "core/util/checked_write.h"
 #include "core/util/errors.h"
 
 namespace skipframe {
@@ -22,11 +23,8 @@ CsvLog::CsvLog(const std::filesystem::path& path, std::vector<std::string> colum
     : path_(path), columns_(std::move(columns)) {
   const std::string header = header_line(columns_);
   if (!resume) {
-    if (std::filesystem::exists(path_)) usage_error("{} already exists; refusing to overwrite it", path_.string());
-    file_ = std::fopen(path_.c_str(), "w");
-    if (file_ == nullptr) usage_error("cannot create {}", path_.string());
-    std::fputs(header.c_str(), file_);
-    std::fflush(file_);
+    file_ = std::make_unique<DurableAppendFile>(path_, DurableAppendFile::Mode::CreateNew);
+    file_->append(header);
     return;
   }
   // Resume: keep the header and the first keep_rows complete lines, drop the rest.
@@ -39,6 +37,21 @@ CsvLog::CsvLog(const std::filesystem::path& path, std::vector<std::string> colum
   kept = header;
   while (rows_ < keep_rows && std::getline(in, line)) {
     if (in.eof()) break;  // a last line without newline was cut short by a kill
+    // A row the checkpoint counts must be one this log wrote: every field a number.
+    std::size_t fields = 0;
+    std::stringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) {
+      char* end = nullptr;
+      std::strtod(cell.c_str(), &end);
+      if (cell.empty() || end != cell.c_str() + cell.size()) {
+        usage_error("cannot resume: {} line {} is corrupt ('{}' is not a number)", path_.string(), rows_ + 2, cell);
+      }
+      ++fields;
+    }
+    if (fields != columns_.size()) {
+      usage_error("cannot resume: {} line {} is corrupt ({} fields, the header has {})", path_.string(), rows_ + 2,
+                  fields, columns_.size());
+    }
     kept += line + "\n";
     ++rows_;
   }
@@ -48,8 +61,7 @@ CsvLog::CsvLog(const std::filesystem::path& path, std::vector<std::string> colum
   in.close();
   // Replaced atomically: a kill during resume leaves either the old or the trimmed log.
   write_file_atomically(path_, kept);
-  file_ = std::fopen(path_.c_str(), "a");
-  if (file_ == nullptr) usage_error("cannot append to {}", path_.string());
+  file_ = std::make_unique<DurableAppendFile>(path_, DurableAppendFile::Mode::Append);
 }
 
 std::size_t csv_rows_up_to(const std::filesystem::path& path, double limit) {
@@ -67,9 +79,7 @@ std::size_t csv_rows_up_to(const std::filesystem::path& path, double limit) {
   return rows;
 }
 
-CsvLog::~CsvLog() {
-  if (file_ != nullptr) std::fclose(file_);
-}
+CsvLog::~CsvLog() = default;
 
 void CsvLog::write(const std::vector<double>& values) {
   if (values.size() != columns_.size()) {
@@ -81,9 +91,7 @@ void CsvLog::write(const std::vector<double>& values) {
     line += fmt::format("{:.10g}", values[i]);
   }
   line += '\n';
-  std::fputs(line.c_str(), file_);
-  std::fflush(file_);
-  ::fsync(fileno(file_));
+  file_->append(line);  // whole and durable, or a UsageError naming the file, and nothing written
   ++rows_;
 }
 

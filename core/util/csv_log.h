@@ -4,10 +4,13 @@
 // partial last line and rows past the checkpoint's row count, and appends.
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace skipframe {
+
+class DurableAppendFile;
 
 class CsvLog {
  public:
@@ -27,7 +30,7 @@ class CsvLog {
  private:
   std::filesystem::path path_;
   std::vector<std::string> columns_;
-  std::FILE* file_ = nullptr;
+  std::unique_ptr<DurableAppendFile> file_;
   std::size_t rows_ = 0;
 };
 

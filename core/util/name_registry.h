@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -30,34 +31,35 @@ class NameRegistry {
   void add(const std::string& name, Entry entry, int order = kUnorderedEntry) {
     if (name.empty()) usage_error("a {} cannot be registered without a name", what_);
     if (contains(name)) usage_error("a {} named '{}' is already registered", what_, name);
-    const auto position = std::find_if(entries_.begin(), entries_.end(), [&](const Item& item) {
-      return std::make_pair(order, name) < std::make_pair(item.order, item.name);
+    const auto position = std::find_if(entries_.begin(), entries_.end(), [&](const std::unique_ptr<Item>& item) {
+      return std::make_pair(order, name) < std::make_pair(item->order, item->name);
     });
-    entries_.insert(position, Item{name, order, std::move(entry)});
+    // Held by pointer: a reference find() returned stays valid when a later registration inserts.
+    entries_.insert(position, std::make_unique<Item>(Item{name, order, std::move(entry)}));
   }
 
   bool contains(const std::string& name) const {
-    return std::any_of(entries_.begin(), entries_.end(), [&](const Item& item) { return item.name == name; });
+    return std::any_of(entries_.begin(), entries_.end(), [&](const std::unique_ptr<Item>& item) { return item->name == name; });
   }
 
   std::vector<std::string> names() const {
     std::vector<std::string> out;
-    for (const Item& item : entries_) out.push_back(item.name);
+    for (const auto& item : entries_) out.push_back(item->name);
     return out;
   }
 
   // Position in the listing order (names() index); unknown names sort last.
   int position(const std::string& name) const {
     for (std::size_t i = 0; i < entries_.size(); ++i) {
-      if (entries_[i].name == name) return static_cast<int>(i);
+      if (entries_[i]->name == name) return static_cast<int>(i);
     }
     return static_cast<int>(entries_.size());
   }
 
   // UsageError naming the unknown name, the nearest known one and all of them.
   const Entry& find(const std::string& name) const {
-    for (const Item& item : entries_) {
-      if (item.name == name) return item.entry;
+    for (const auto& item : entries_) {
+      if (item->name == name) return item->entry;
     }
     usage_error("unknown {} '{}'{} (known: {})", what_, name, did_you_mean(name, names()), fmt::join(names(), ", "));
   }
@@ -71,7 +73,7 @@ class NameRegistry {
     Entry entry;
   };
   std::string what_;
-  std::vector<Item> entries_;
+  std::vector<std::unique_ptr<Item>> entries_;
 };
 
 }  // namespace skipframe

@@ -41,6 +41,9 @@ inline std::string unquote(const std::string& text) {
   return text;
 }
 
+// Numbers and booleans are TOML values, not strings: '"false"' is not a bool and '"3"' not an
+// integer (a string in a config is refused where a number or a bool belongs). A float written as a
+// string is still read, as builds before 0.1.0's typed config.toml wrote run.checkpoint_every_s.
 inline bool parse_double(const std::string& text, double* out) {
   const std::string t = unquote(text);
   if (t.empty()) return false;
@@ -53,7 +56,7 @@ inline bool parse_double(const std::string& text, double* out) {
 }
 
 inline bool parse_int(const std::string& text, std::int64_t* out) {
-  const std::string t = unquote(text);
+  const std::string& t = text;
   if (t.empty()) return false;
   errno = 0;
   char* end = nullptr;
@@ -64,7 +67,7 @@ inline bool parse_int(const std::string& text, std::int64_t* out) {
 }
 
 inline bool parse_bool(const std::string& text, bool* out) {
-  const std::string t = unquote(text);
+  const std::string& t = text;
   if (t == "true" || t == "1") { *out = true; return true; }
   if (t == "false" || t == "0") { *out = false; return true; }
   return false;
@@ -222,8 +225,8 @@ class SettingsTable {
   std::vector<Entry> entries_;
 };
 
-// The keys under `section.` of a Config as (key without the prefix, value text), strings unquoted:
-// what SettingsTable::from_map takes. An empty section takes the top-level keys without a dot.
+// The keys under `section.` of a Config as (key without the prefix, TOML value text): what
+// SettingsTable::from_map takes (string fields unquote themselves). An empty section takes the top-level keys without a dot.
 inline std::map<std::string, std::string> section_settings(const Config& config, const std::string& section) {
   std::map<std::string, std::string> out;
   const std::string prefix = section.empty() ? "" : section + ".";
@@ -231,7 +234,7 @@ inline std::map<std::string, std::string> section_settings(const Config& config,
     if (key.compare(0, prefix.size(), prefix) != 0) continue;
     const std::string leaf = key.substr(prefix.size());
     if (section.empty() && leaf.find('.') != std::string::npos) continue;
-    out[leaf] = settings_text::unquote(config.value_text(key));
+    out[leaf] = config.value_text(key);  // TOML value text: strings quoted, so a "3" is not an integer
   }
   return out;
 }

@@ -12,6 +12,7 @@
 
 #include "core/util/errors.h"
 #include "core/trainer/evaluator.h"
+#include "core/util/output_directory.h"
 #include "core/util/video_writer.h"
 #include "experiments/run/checkpoint_agent.h"
 #include "experiments/cli/commands.h"
@@ -38,8 +39,7 @@ void run_eval_command(const EvalArgs& args) {
   std::optional<VideoEncoder> encoder;
   if (!args.video.empty()) {
     const fs::path video(args.video);
-    const fs::path folder = video.has_parent_path() ? video.parent_path() : fs::path(".");
-    if (!fs::is_directory(folder)) usage_error("--video {}: the folder {} does not exist", args.video, folder.string());
+    check_writable_output(video, "--video", MissingFolder::refuse);  // a folder, /proc, ...: refused before ffmpeg starts
     if (video.extension() != ".mp4") usage_error("--video {}: the file must end in .mp4", args.video);
     encoder = find_video_encoder();  // a missing ffmpeg is refused before the agent is loaded
   }

@@ -47,6 +47,7 @@ std::string error_text(const std::optional<double>& value) {
 // The trainer's probe at one env step, as the run's train.csv logged it.
 struct LoggedProbe {
   std::int64_t d2_size = 0;                   // D2's size when it was taken
+  std::int64_t d1_size = 0;                   // and D1's (0: not logged)
   std::map<std::string, double> state_error;  // per candidate it had
 };
 
@@ -67,6 +68,8 @@ LoggedProbe logged_probe(const ProbeRows& rows, const std::filesystem::path& run
   }
   LoggedProbe logged;
   logged.d2_size = static_cast<std::int64_t>(d2_size->second);
+  const auto d1_size = values.find("d1_size");
+  if (d1_size != values.end() && !std::isnan(d1_size->second)) logged.d1_size = static_cast<std::int64_t>(d1_size->second);
   for (const std::string& name : probe_candidate_names()) {
     const auto value = values.find(fmt::format("probe_{}_state_error", name));
     if (value != values.end() && !std::isnan(value->second)) logged.state_error[name] = value->second;
@@ -101,6 +104,11 @@ ProbeOptions as_of_options(ProbeOptions options, const TrainerSettings& settings
   options.pixel_samples = settings.probe_pixel_samples;
   options.seed = in_training_probe_seed(settings.seed, at);
   options.d2_oldest = logged.d2_size;
+  // The d1 view drew from the D1 held then: its oldest that many while D1 has not been full.
+  const bool d1_kept = logged.d1_size > 0 && logged.d1_size <= store.d1_size() &&
+                       (at == checkpoint_steps || store.d1_size() < store.d1_capacity());
+  options.d1_oldest = d1_kept ? logged.d1_size : 0;
+  options.include_d1 = options.include_d1 && d1_kept;
   // A run trained with run.probe_best = false logged no best, so there is nothing to reproduce.
   options.include_best = options.include_best && settings.probe_best;
   // The IDM is the checkpoint's: the one the trainer asked only when the checkpoint is that step's.
@@ -252,7 +260,7 @@ void run_probe_command(const ProbeArgs& args) {
     if (found == result.candidates.end()) {
       const bool idm_left_out = name == "idm" && logged && logged->state_error.count("idm") > 0;
       const char* best_why = args.no_best ? "(--no-best)" : "(run.probe_best = false)";
-      const char* why = name == "best" ? best_why : idm_left_out ? "(not this step's IDM)" : "(no IDM)";
+      const char* why = name == "best" ? best_why : idm_left_out ? "(not this step's IDM)" : "(not in this run)";
       row = {name, why, "-", "-", "-", "-"};
     } else {
       const CandidateError& error = found->second;

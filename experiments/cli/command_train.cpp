@@ -7,6 +7,8 @@
 #include <filesystem>
 
 #include "agents/api/method_spec.h"
+#include "core/trainer/checkpoint.h"
+#include "core/util/env_step_text.h"
 #include "core/util/errors.h"
 #include "core/util/output_directory.h"
 #include "core/util/stop_signals.h"
@@ -20,7 +22,7 @@ struct TrainArgs {
   std::string config_file;
   std::string task, method, obs, device;
   int seed = -1;
-  long long env_steps = -1;
+  std::string env_steps;  // 100000, 100k, 1M, 1.5e5
   int threads = -1;
   std::vector<std::string> overrides;
   std::string out;
@@ -51,11 +53,15 @@ void resume_train(const std::string& dir_text) {
   if (!std::filesystem::is_regular_file(dir / "config.toml")) {
     usage_error("cannot resume {}: it is not a run directory (it has no config.toml)", dir_text);
   }
-  if (std::filesystem::exists(dir / "summary.json")) {
+  const PreparedRun run = prepare_run(Config::load_file(dir / "config.toml"));
+  if (run_finished(dir, run.settings.env_steps)) {
     fmt::print("{}: the run has already finished (summary.json is there); nothing to do\n", dir_text);
     return;
   }
-  const PreparedRun run = prepare_run(Config::load_file(dir / "config.toml"));
+  if (std::filesystem::exists(dir / "summary.json")) {
+    fmt::print(stderr, "{}: its summary.json is not a finished run's (unreadable, or short of the budget): resuming\n",
+               dir_text);
+  }
   const StopSignals stop_signals(StopSignals::Repeat::Terminate);
   report(run, resume_run(run, dir), dir_text);
 }
@@ -70,14 +76,41 @@ void run_train(const TrainArgs& args) {
   if (!args.obs.empty()) config.set_string("run.obs", args.obs);
   if (!args.device.empty()) config.set_string("run.device", args.device);
   if (args.seed >= 0) config.set_int("run.seed", args.seed);
-  if (args.env_steps >= 0) config.set_int("run.env_steps", args.env_steps);
+  if (!args.env_steps.empty()) {
+    const std::int64_t steps = parse_env_step(args.env_steps, "--env-steps");
+    if (steps < 1) usage_error("--env-steps {} is out of range: a run trains for at least 1 env step", args.env_steps);
+    config.set_int("run.env_steps", steps);
+  }
   if (args.threads >= 0) config.set_int("run.threads", args.threads);
   for (const std::string& assignment : args.overrides) config.set_from_text(assignment);
   if (args.video) config.set_bool("run.video", true);
+  // A config file must say what it runs: one cut short (or another file) would otherwise train
+  // the defaults' task and method without a word.
+  if (!args.config_file.empty()) {
+    for (const char* key : {"run.task", "run.method"}) {
+      if (!config.contains(key)) {
+        usage_error("--config {} does not set {} (nor does a flag): is it a whole config.toml or preset?",
+                    args.config_file, key);
+      }
+    }
+  }
   const PreparedRun run = prepare_run(config);  // all checks before the directory is touched
-  prepare_output_directory(args.out, false);
+  const std::filesystem::path out(args.out);
+  const bool existed = std::filesystem::exists(out);
+  prepare_output_directory(out, false);
   const StopSignals stop_signals(StopSignals::Repeat::Terminate);
-  report(run, execute_run(run, args.out), args.out);
+  try {
+    report(run, execute_run(run, out), args.out);
+  } catch (const UsageError&) {
+    // Refused before anything was written (the method could not be built: a device without CUDA,
+    // an agent that cannot serve the relabeler): the directory this command created goes again,
+    // unless another process holds it.
+    std::error_code ignored;
+    if (!existed && !std::filesystem::exists(out / "config.toml") && !run_directory_in_use(out)) {
+      std::filesystem::remove_all(out, ignored);
+    }
+    throw;
+  }
 }
 
 }  // namespace
@@ -90,7 +123,7 @@ void add_train_command(CLI::App& app) {
   command->add_option("--method", args->method, fmt::format("{} (`skipframe methods`)", fmt::join(method_names(), ", ")));
   command->add_option("--obs", args->obs, "pixels or states")->check(CLI::IsMember({"pixels", "states"}));
   command->add_option("--seed", args->seed, "Seed")->check(CLI::NonNegativeNumber);
-  command->add_option("--env-steps", args->env_steps, "Training budget in env steps")->check(CLI::PositiveNumber);
+  command->add_option("--env-steps", args->env_steps, "Training budget in env steps (100000, 100k, 1M, 1.5e5)");
   command->add_option("--threads", args->threads, "LibTorch intra-op threads")->check(CLI::Range(1, 256));
   command->add_option("--device", args->device, "cpu, cuda or cuda:N");
   command->add_option("--set", args->overrides, "Override any setting: key=value (repeatable)");

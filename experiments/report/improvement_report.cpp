@@ -50,7 +50,12 @@ std::string improvement_table(const std::vector<CurveGroup>& runs, const std::ve
   std::map<PairKey, std::map<std::string, std::pair<const CurveGroup*, const CurveGroup*>>> pairs;
   for (const CurveGroup& x : runs) {
     for (const CurveGroup& y : runs) {
-      if (x.reference || y.reference || !same_setting(x, y) || method_order(x.method) <= method_order(y.method)) continue;
+      // The later method in the listing order first; methods outside the registries (a swapped
+      // part's "name[part=X]") follow, by name.
+      const auto later = [](const std::string& a, const std::string& b) {
+        return std::make_pair(method_order(a), a) > std::make_pair(method_order(b), b);
+      };
+      if (x.reference || y.reference || !same_setting(x, y) || !later(x.method, y.method)) continue;
       pairs[PairKey{x.method, y.method, x.obs, x.variant}][x.task] = {&x, &y};
     }
   }

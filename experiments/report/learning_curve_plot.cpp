@@ -15,6 +15,7 @@
 
 #include "core/util/atomic_file.h"
 #include "core/util/errors.h"
+#include "core/util/output_directory.h"
 #include "core/util/run_program.h"
 
 namespace skipframe {
@@ -144,6 +145,7 @@ void plot_learning_curves(const std::vector<CurveGroup>& runs, const std::vector
   }
   if (options.max_env_steps < 0) usage_error("--max-env-steps {} must be positive", options.max_env_steps);
   if (runs.empty()) usage_error("nothing to plot: no runs were given");
+  check_writable_output(options.out, "--out", MissingFolder::create);  // figures/ is made for you
 
   // ---- panels: the runs' tasks, in the suite's order ----
   std::vector<Panel> panels;

@@ -30,7 +30,7 @@ ProbeRows read_probe_rows(const std::filesystem::path& run_directory) {
     std::map<std::string, double>& values = rows[static_cast<std::int64_t>(table.number(row, *step_column))];
     for (std::size_t column = 0; column < table.header().size(); ++column) {
       const std::string& name = table.header()[column];
-      if ((name.rfind("probe_", 0) != 0 && name != "d2_size") || column == *step_column) continue;
+      if ((name.rfind("probe_", 0) != 0 && name != "d2_size" && name != "d1_size") || column == *step_column) continue;
       const std::string& text = table.text(row, column);
       values[name] = text == "nan" ? std::nan("") : table.number(row, column);
     }

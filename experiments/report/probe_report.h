@@ -13,7 +13,7 @@
 namespace skipframe {
 
 // The probes a run's train.csv logged: env step -> column -> value, NaN where not measured. The
-// columns are the probe_* ones and d2_size (D2's size when the probe was taken); a step logged
+// columns are the probe_* ones, d2_size and d1_size (the views' sizes when the probe was taken); a step logged
 // twice (a resumed run) keeps its last row. Empty without train.csv or its probe columns; a last
 // row still being written is left out.
 using ProbeRows = std::map<std::int64_t, std::map<std::string, double>>;

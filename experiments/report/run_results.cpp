@@ -87,7 +87,11 @@ std::vector<EvalPoint> read_evaluations(const fs::path& file) {
   }
   std::vector<EvalPoint> points;
   points.reserve(table.row_count());
-  for (std::size_t row = 0; row < table.row_count(); ++row) points.push_back(parse_row(row));
+  for (std::size_t row = 0; row < table.row_count(); ++row) {
+    // An evaluation of no episode (run.eval_episodes = 0) recorded no return: nothing to show.
+    if (table.text(row, return_column) == "nan") continue;
+    points.push_back(parse_row(row));
+  }
   std::stable_sort(points.begin(), points.end(),
                    [](const EvalPoint& a, const EvalPoint& b) { return a.env_step < b.env_step; });
   return points;
@@ -191,7 +195,10 @@ std::optional<RunSummary> read_run_summary(const fs::path& file) {
   };
   RunSummary summary;
   if (const auto* steps = field("env_steps", &nlohmann::json::is_number, "a number")) summary.env_steps = steps->get<std::int64_t>();
-  if (const auto* last = field("final_eval_return", &nlohmann::json::is_number, "a number")) {
+  // null: a run that evaluated no episode (run.eval_episodes = 0) has no return.
+  if (json.contains("final_eval_return") && json["final_eval_return"].is_null()) {
+    summary.final_eval_return = std::nan("");
+  } else if (const auto* last = field("final_eval_return", &nlohmann::json::is_number, "a number")) {
     summary.final_eval_return = last->get<double>();
   }
   if (const auto* wall = field("wall_s", &nlohmann::json::is_number, "a number")) summary.wall_s = wall->get<double>();
@@ -247,7 +254,16 @@ RunResult load_run(const fs::path& directory) {
 
 std::vector<RunResult> load_runs(const std::vector<fs::path>& paths) {
   std::vector<RunResult> runs;
-  for (const fs::path& directory : find_run_directories(paths)) runs.push_back(load_run(directory));
+  for (const fs::path& directory : find_run_directories(paths)) {
+    RunResult run = load_run(directory);
+    // A run that has not evaluated yet (its eval.csv has the header only) has nothing to show.
+    if (run.evaluations.empty()) {
+      spdlog::warn("skipping {}: its eval.csv has no evaluation yet", directory.string());
+      continue;
+    }
+    runs.push_back(std::move(run));
+  }
+  if (runs.empty()) usage_error("none of the runs found has an evaluation yet (every eval.csv holds its header only)");
   return runs;
 }
 

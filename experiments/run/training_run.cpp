@@ -1,6 +1,7 @@
 #include "experiments/run/training_run.h"
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <fmt/ranges.h>
@@ -16,6 +17,7 @@
 #include "core/trainer/probe_hook.h"
 #include "core/util/atomic_file.h"
 #include "core/util/errors.h"
+#include "core/util/text_file.h"
 #include "core/util/nearest_name.h"
 #include "core/trainer/checkpoint.h"
 #include "core/util/video_writer.h"
@@ -143,12 +145,29 @@ TrainerOptions trainer_options_for(const PreparedRun& run) {
 TrainingSummary execute_run(const PreparedRun& run, const std::filesystem::path& dir) {
   const TrainerSettings& settings = run.settings;
   apply_torch_runtime({settings.device, settings.threads});
+  // The lock first: nothing is written into DIR by a process that does not hold it.
+  const RunDirectoryLock lock(dir);
+  if (std::filesystem::exists(dir / "config.toml")) {
+    usage_error("{} already holds a run (its config.toml): another process began one there first", dir.string());
+  }
   const auto env = make_env(settings.task, env_options_for(settings));
   Method method = build_method(run, env->spec());
   write_file_atomically(dir / "config.toml", run.config.to_toml());
-  const RunDirectoryLock lock(dir);
   OffPolicyTrainer trainer(settings, *method.agent, *method.relabeler, dir, trainer_options_for(run));
   return trainer.run();
+}
+
+bool run_finished(const std::filesystem::path& dir, std::int64_t env_steps) {
+  const std::filesystem::path file = dir / "summary.json";
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(file, error) || std::filesystem::file_size(file, error) > (1 << 20)) return false;
+  try {
+    const nlohmann::json summary = nlohmann::json::parse(read_text_file(file));
+    return summary.is_object() && summary.contains("env_steps") && summary["env_steps"].is_number_integer() &&
+           (env_steps < 0 || summary["env_steps"].get<std::int64_t>() == env_steps);
+  } catch (const nlohmann::json::exception&) {
+    return false;
+  }
 }
 
 TrainingSummary resume_run(const PreparedRun& run, const std::filesystem::path& dir) {

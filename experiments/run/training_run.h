@@ -40,4 +40,8 @@ TrainingSummary execute_run(const PreparedRun& run, const std::filesystem::path&
 // and DIR is left as it was. Finished runs (summary.json) are the caller's to recognise.
 TrainingSummary resume_run(const PreparedRun& run, const std::filesystem::path& dir);
 
+// Whether DIR holds a finished run: a summary.json that parses and records `env_steps` env steps
+// (the budget; -1: any). A summary.json that is missing, garbage or short says the run is not finished.
+bool run_finished(const std::filesystem::path& dir, std::int64_t env_steps);
+
 }  // namespace skipframe

@@ -1,6 +1,7 @@
 #include "experiments/sweep/cost_model.h"
 
 #include "agents/api/agent_registry.h"
+#include "agents/api/relabeler_registry.h"
 
 #include <algorithm>
 #include <cmath>
@@ -81,24 +82,42 @@ CostTable load_cost_table(const std::filesystem::path& file) {
 
 namespace {
 
-// An agent step's update time for a method the table may not have measured: its own measurement,
-// or that of the measured method closest to it (same relabeler on SAC, then SAC with or without
-// an IDM) scaled by its agent's cost next to SAC's. Never fails: the estimate says what it is.
+// An agent step's update time for a method the table may not have measured: its own measurement
+// when `method` is the registered method of that name, else that of the measured method nearest to
+// it by the registries (the same relabeler on SAC, then a relabeler with the same needs on SAC,
+// then SAC with no relabeler), scaled by its agent's cost next to SAC's. Never fails: the basis
+// says what the estimate is.
 double step_ms_for(const MethodSpec& method, const RelabelerNeeds& needs, const ObsCost& obs, std::string& basis) {
+  const std::vector<std::string> names = method_names();
+  const bool registered = std::find(names.begin(), names.end(), method.name) != names.end();
+  const MethodSpec* named = registered ? &find_method(method.name) : nullptr;
+  const bool as_registered = named != nullptr && named->agent == method.agent &&
+                             named->augmentation == method.augmentation && named->relabeler == method.relabeler;
   const auto measured = obs.step_ms.find(method.name);
-  if (measured != obs.step_ms.end()) {
+  if (as_registered && measured != obs.step_ms.end()) {
     basis = "measured";
     return measured->second;
   }
-  double factor = 1.0;
   const std::vector<std::string> agents = agent_names();
-  if (std::find(agents.begin(), agents.end(), method.agent) != agents.end()) factor = find_agent(method.agent).cost_relative_to_sac;
+  const double factor = std::find(agents.begin(), agents.end(), method.agent) != agents.end()
+                            ? find_agent(method.agent).cost_relative_to_sac
+                            : 1.0;
+  const std::string base_agent = agents.empty() ? std::string() : agents.front();  // the listing's first: SAC
+  const auto same_needs = [&](const std::string& relabeler) {
+    const RelabelerNeeds other = relabeler_needs(relabeler);
+    return other.skipped_frames == needs.skipped_frames && other.inverse_dynamics == needs.inverse_dynamics &&
+           other.physics_states == needs.physics_states;
+  };
   std::vector<std::string> candidates;
   for (const MethodSpec& other : method_specs()) {
-    if (other.agent == "sac" && other.relabeler == method.relabeler) candidates.push_back(other.name);
+    if (other.agent == base_agent && other.relabeler == method.relabeler) candidates.push_back(other.name);
   }
-  candidates.push_back(needs.inverse_dynamics ? "sac_idm" : needs.skipped_frames ? "sac_avg" : "sac");
-  candidates.push_back("sac");
+  for (const MethodSpec& other : method_specs()) {
+    if (other.agent == base_agent && same_needs(other.relabeler)) candidates.push_back(other.name);
+  }
+  for (const MethodSpec& other : method_specs()) {
+    if (other.agent == base_agent) candidates.push_back(other.name);
+  }
   for (const std::string& name : candidates) {
     const auto found = obs.step_ms.find(name);
     if (found == obs.step_ms.end()) continue;
@@ -108,7 +127,7 @@ double step_ms_for(const MethodSpec& method, const RelabelerNeeds& needs, const 
   double total = 0.0;
   for (const auto& [name, ms] : obs.step_ms) total += ms;
   basis = "estimated: the mean of the measured methods";
-  return obs.step_ms.empty() ? 0.0 : total / obs.step_ms.size() * factor;
+  return obs.step_ms.empty() ? 0.0 : total / static_cast<double>(obs.step_ms.size()) * factor;
 }
 
 }  // namespace
@@ -168,7 +187,9 @@ RunCost estimate_run_cost(const TrainerSettings& s, const Config& config, const 
                                                                 : task->second.frame_bytes) *
                                           ratio_squared(s.render_size, 100)
                                     : 4.0 * spec.state_dim;
-  cost.memory_bytes = frames * frame_bytes + 1.5 * (1 << 30);
+  // The simulator states kept with every frame (the probe's, the oracle's): float64 each.
+  const double physics_bytes = s.physics || needs.physics_states ? 8.0 * spec.physics_state_dim : 0.0;
+  cost.memory_bytes = frames * (frame_bytes + physics_bytes) + 1.5 * (1 << 30);
   return cost;
 }
 

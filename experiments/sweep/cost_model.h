@@ -74,7 +74,9 @@ struct RunCost {
 };
 
 // `settings` resolved (prepare_run), `config` the prepared config (for the agent's sizes), `spec`
-// the task's. UsageError when the table lacks the task or the method.
+// the task's. UsageError when the table lacks the task. A method the table has not measured (or a
+// run whose [method] swapped a part of its named method) is estimated from the measured method
+// nearest to it, scaled by its agent's cost next to SAC's; RunCost::basis says how.
 RunCost estimate_run_cost(const TrainerSettings& settings, const Config& config, const EnvSpec& spec,
                           const MethodSpec& method, const RelabelerNeeds& needs, const CostTable& table);
 

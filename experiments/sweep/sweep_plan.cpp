@@ -1,5 +1,6 @@
 #include "experiments/sweep/sweep_plan.h"
 
+#include <fmt/ranges.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -26,10 +27,11 @@ const char* to_string(RunState state) {
   return "?";
 }
 
-RunState run_state(const fs::path& run_dir) {
-  if (fs::exists(run_dir / "summary.json")) return RunState::Finished;
-  if (!fs::exists(run_dir / "config.toml")) return RunState::New;
-  return run_directory_in_use(run_dir) ? RunState::Running : RunState::Interrupted;
+RunState run_state(const fs::path& run_dir, std::int64_t env_steps) {
+  if (run_finished(run_dir, env_steps)) return RunState::Finished;
+  // Held: another process trains it, or is about to (it takes the lock before writing config.toml).
+  if (run_directory_in_use(run_dir)) return RunState::Running;
+  return fs::exists(run_dir / "config.toml") ? RunState::Interrupted : RunState::New;
 }
 
 std::vector<std::string> train_command(const SweepRun& run, RunState state, const fs::path& program) {
@@ -86,7 +88,7 @@ std::vector<SweepRun> plan_sweep(const std::vector<PlannedRun>& runs, const fs::
     entry.dir = root / run.run.name;
     entry.config_file = root / "configs" / (run.run.name + ".toml");
     entry.fresh_log = root / "logs" / (run.run.name + ".log");
-    entry.state = run_state(entry.dir);
+    entry.state = run_state(entry.dir, run.prepared.settings.env_steps);
     if (run.cost) entry.cost_to_go = *run.cost;
     if (entry.state == RunState::Finished) entry.summary = readable_run_summary(entry.dir);
     entry.threads = run.prepared.settings.threads;
@@ -135,17 +137,34 @@ void order_seed_by_seed(std::vector<SweepRun>& sweep) {
 
 void record_sweep(const fs::path& out, const Preset& preset) {
   const fs::path file = out / "sweep.toml";
+  Config record = preset.source;
+  record.erase("extends");  // the chain is resolved into this file
+  record.set_string("sweep.preset", preset.name);
   if (fs::exists(file)) {
     const Config recorded = Config::load_file(file);
     const std::string name = recorded.get_string("sweep.preset", "");
     if (name != preset.name) {
       usage_error("{} holds a sweep of preset '{}', not '{}'; choose another --out", out.string(), name, preset.name);
     }
+    // The same name with other settings would mix two experiments in one folder.
+    std::vector<std::string> changed;
+    std::vector<std::string> keys = recorded.keys();
+    for (const std::string& key : record.keys()) keys.push_back(key);
+    std::sort(keys.begin(), keys.end());
+    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    for (const std::string& key : keys) {
+      const std::string there = recorded.contains(key) ? recorded.value_text(key) : "(absent)";
+      const std::string here = record.contains(key) ? record.value_text(key) : "(absent)";
+      if (there != here) changed.push_back(fmt::format("{} = {} there, {} now", key, there, here));
+    }
+    if (!changed.empty()) {
+      usage_error("preset '{}' has changed since {} was swept ({}{}): sweep the edited preset into another --out, or "
+                  "restore it",
+                  preset.name, out.string(), fmt::join(changed.begin(), changed.begin() + std::min<std::size_t>(3, changed.size()), "; "),
+                  changed.size() > 3 ? fmt::format("; {} more", changed.size() - 3) : "");
+    }
     return;
   }
-  Config record = preset.source;
-  record.erase("extends");  // the chain is resolved into this file
-  record.set_string("sweep.preset", preset.name);
   write_file_atomically(file, "# The preset this sweep runs, its `extends` chain resolved (written by skipframe sweep).\n" +
                                   record.to_toml());
 }

@@ -41,7 +41,8 @@ struct SweepRun {
 };
 
 // The state of a run directory, by the rule above.
-RunState run_state(const std::filesystem::path& run_dir);
+// Finished needs a summary.json that parses and records `env_steps` (-1: any budget).
+RunState run_state(const std::filesystem::path& run_dir, std::int64_t env_steps = -1);
 
 // The child's command line that continues `run` from `state` (argv[0]: `program`): `train
 // --resume` for a run that has a directory (interrupted or running), `train --config --out` else.

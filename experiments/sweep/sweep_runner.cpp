@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
+#include <sys/prctl.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
@@ -36,13 +37,15 @@ void append_and_remove(const fs::path& from, const fs::path& to) {
 // A fresh run whose earlier attempt left only a log (it failed before training started): the log
 // goes back to DIR/logs/ so that `train --out` finds the directory empty.
 void clear_for_fresh_start(const SweepRun& run) {
-  if (!fs::exists(run.dir)) return;
+  if (!fs::exists(run.dir) || run_directory_in_use(run.dir)) return;  // another process's now
   if (fs::exists(run.dir / "log.txt")) {
     fs::create_directories(run.fresh_log.parent_path());
     const fs::path earlier = run.fresh_log.string() + ".earlier";
     fs::rename(run.dir / "log.txt", earlier);
     append_and_remove(earlier, run.fresh_log);
   }
+  std::error_code ignored;
+  fs::remove(run.dir / ".lock", ignored);  // a run that failed before writing left only its lock
   if (fs::is_empty(run.dir)) fs::remove(run.dir);
 }
 
@@ -79,10 +82,15 @@ pid_t start_child(const std::vector<std::string>& command, const fs::path& log) 
   std::vector<char*> argv;
   for (const std::string& word : command) argv.push_back(const_cast<char*>(word.c_str()));
   argv.push_back(nullptr);
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid == 0) {
     // Own process group: a terminal's Ctrl-C reaches only the sweep, which stops the children itself.
     ::setpgid(0, 0);
+    // And a sweep that dies however it dies (SIGKILL included) takes its runs with it: each gets
+    // SIGTERM, writes its checkpoint and stops, instead of training on as an orphan.
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != parent) ::_exit(143);  // the sweep died before the line above
     signal(SIGINT, SIG_DFL);
     signal(SIGTERM, SIG_DFL);
     const int null_fd = ::open("/dev/null", O_RDONLY);
@@ -145,12 +153,19 @@ SweepOutcome run_sweep(const std::vector<SweepRun>& runs, int jobs, double grace
       append_and_remove(log, run.dir / "log.txt");
       log = run.dir / "log.txt";
     }
-    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 && run_state(run.dir) == RunState::Finished;
+    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 && run_state(run.dir, run.plan.prepared.settings.env_steps) == RunState::Finished;
     if (ok) {
       ++outcome.finished;
       progress(run, fmt::format("finished in {}, {}", duration_text(child.watch.seconds()), final_return_text(run.dir)));
     } else if (stop_signal() != 0) {
       progress(run, fmt::format("stopped (continues with the next sweep); log {}", log.string()));
+    } else if (run_directory_in_use(run.dir)) {
+      // Another process took the run first (two sweeps into one --out): it is its, not a failure.
+      ++outcome.elsewhere;
+      progress(run, "another process is training it, left to it");
+    } else if (run_state(run.dir, run.plan.prepared.settings.env_steps) == RunState::Finished) {
+      ++outcome.skipped;
+      progress(run, "finished by another process");
     } else {
       ++outcome.failed;
       const std::string how = WIFEXITED(status) ? fmt::format("exit status {}", WEXITSTATUS(status))
@@ -168,7 +183,7 @@ SweepOutcome run_sweep(const std::vector<SweepRun>& runs, int jobs, double grace
       const std::size_t index = next++;
       const SweepRun& run = runs[index];
       // Looked at again now: the planned state may be hours old, and other processes train too.
-      const RunState state = run_state(run.dir);
+      const RunState state = run_state(run.dir, run.plan.prepared.settings.env_steps);
       if (state == RunState::Finished) {
         ++outcome.skipped;
         progress(run, "finished earlier, skipped");

@@ -158,5 +158,34 @@ TEST(MakeMethod, AWrongAgentRelabelerPairingFailsWhenTheMethodIsBuilt) {
   EXPECT_NO_THROW(make_method(spec, testing::state_context(3, 1)));
 }
 
+TEST(Drq, WithOneAugmentationEachItIsSacExactly) {
+  // DrQ's target and loss are the means over K and M draws: one draw each is SAC's critic step.
+  const AgentContext context = testing::small_pixel_context("random_shift");
+  std::map<std::string, std::string> one = kSmall;
+  one["target_augmentations"] = "1";
+  one["q_augmentations"] = "1";
+  AgentBuildOptions sac_options, drq_options;
+  sac_options.settings = kSmall;
+  drq_options.settings = one;
+  AgentContext shifted = context;
+  shifted.augmentation = "random_shift";
+  const auto sac = make_agent("sac", shifted, sac_options);
+  const auto drq = make_agent("drq", shifted, drq_options);
+  auto two_options = drq_options;
+  two_options.settings["target_augmentations"] = "2";
+  two_options.settings["q_augmentations"] = "2";
+  const auto drq2 = make_agent("drq", shifted, two_options);
+  for (int i = 0; i < 3; ++i) {
+    const TransitionBatch batch = testing::random_batch(context, 6, 50 + i);
+    sac->update(batch, i);
+    drq->update(batch, i);
+    drq2->update(batch, i);
+  }
+  auto& s = dynamic_cast<SacAgent&>(*sac);
+  EXPECT_EQ(testing::max_abs_diff(s.critic(), dynamic_cast<SacAgent&>(*drq).critic()), 0.0);
+  EXPECT_EQ(testing::max_abs_diff(s.actor(), dynamic_cast<SacAgent&>(*drq).actor()), 0.0);
+  EXPECT_GT(testing::max_abs_diff(s.critic(), dynamic_cast<SacAgent&>(*drq2).critic()), 0.0);
+}
+
 }  // namespace
 }  // namespace skipframe

@@ -68,6 +68,30 @@ void expect_fused_equals_unfused(const AgentContext& context) {
   EXPECT_EQ(testing::max_abs_diff(fused.actor(), unfused.actor()), 0.0);
 }
 
+// On an update that collects no metrics the fused pass does not copy the labels back, and trains
+// the critic exactly as on one that does.
+void expect_fused_equals_unfused_without_metrics(const AgentContext& context) {
+  SacConfig config = testing::small_config(true);
+  config.metrics_interval = 2;  // update() is critic update 0; the D2 update below is 1: no metrics
+  SacAgent fused(context, config), unfused(context, config);
+  const TransitionBatch d1 = testing::random_batch(context, 8, 4);
+  fused.update(d1, 0);
+  unfused.update(d1, 0);
+  TransitionBatch a = testing::random_batch(context, 8, 5, /*skipped=*/true);
+  TransitionBatch b = a;
+  IdmRelabeler relabeler(true);
+  relabeler.bind(fused, "sac");
+  EXPECT_TRUE(relabeler.update_critic_on_skipped(a).empty());
+  inverse_dynamics_of(unfused, "idm", "sac").infer_pseudo_actions(b);
+  unfused.update_critic(b);
+  EXPECT_LT(testing::max_abs_diff(fused.critic(), unfused.critic()), 1e-6);
+}
+
+TEST(SkippedFrameUpdate, FusedIdmPassEqualsRelabelThenUpdateCriticOnUpdatesWithoutMetrics) {
+  expect_fused_equals_unfused_without_metrics(testing::small_pixel_context("center_crop"));
+  expect_fused_equals_unfused_without_metrics(testing::state_context(5, 2));
+}
+
 TEST(SkippedFrameUpdate, FusedIdmPassEqualsRelabelThenUpdateCritic) {
   expect_fused_equals_unfused(testing::small_pixel_context("center_crop"));
   expect_fused_equals_unfused(testing::small_pixel_context("random_crop"));

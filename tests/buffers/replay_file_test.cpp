@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -93,6 +94,61 @@ TEST_F(ReplayFile, RoundTripMidEpisodeAndContinueIdentically) {
     restored.sample(ReplayView::D2, 50, b, y);
     EXPECT_EQ(x.obs_pixels, y.obs_pixels);
   }
+}
+
+// Stored labels (the oracle's): written in order after each agent step, held while their
+// transition is, dropped with it when D2 wraps, and saved and loaded with the rest; an unwritten
+// one reads NaN.
+TEST_F(ReplayFile, StoredLabelsFollowTheirTransitionsThroughTheRingAndTheFile) {
+  ReplayOptions options = small_options(FrameCompression::None);
+  options.stored_labels = true;  // D2 holds 70: the episodes below wrap it
+  ReplayStore store(options);
+  ASSERT_TRUE(store.has_stored_labels());
+  // Each label is its D2 id and the dimension: easy to check after any amount of wrapping.
+  const auto label_of = [](std::int64_t id) { return std::vector<double>{static_cast<double>(id), 0.5}; };
+  const auto label_all = [&](ReplayStore& s) {
+    for (std::int64_t id = s.next_unlabelled(); id < s.d2_end_id(); ++id) s.set_stored_label(id, label_of(id));
+  };
+  for (int episode = 0; episode < 6; ++episode) {
+    store.begin_episode(testing::make_time_step(options, episode, 0));
+    for (int t = 0; t < 40; t += options.action_repeat) {
+      store.add_agent_step(testing::make_agent_step(options, episode, t, 40));
+      label_all(store);
+    }
+  }
+  ASSERT_EQ(store.d2_size(), 70);
+  ASSERT_GT(store.d2_end_id(), 70);  // it wrapped
+  EXPECT_THROW(store.set_stored_label(store.d2_end_id() - 1, label_of(0)), std::logic_error);  // already written
+  const auto expect_labels = [&](ReplayStore& s) {
+    TransitionBatch batch;
+    s.gather(ReplayView::D2, testing::all_positions(s.d2_size()), batch);
+    ASSERT_EQ(batch.stored_labels.size(), static_cast<std::size_t>(2 * s.d2_size()));
+    const std::int64_t first_id = s.d2_end_id() - s.d2_size();
+    for (std::int64_t i = 0; i < s.d2_size(); ++i) {
+      EXPECT_EQ(batch.stored_labels[2 * i], static_cast<float>(first_id + i)) << i;
+      EXPECT_EQ(batch.stored_labels[2 * i + 1], 0.5f) << i;
+    }
+  };
+  expect_labels(store);
+  store.save(directory_ / "replay.bin");
+  ReplayStore loaded(options);
+  loaded.load(directory_ / "replay.bin");
+  expect_labels(loaded);
+  EXPECT_EQ(loaded.next_unlabelled(), store.next_unlabelled());
+  // Going on from the file labels exactly the transitions the original would.
+  loaded.begin_episode(testing::make_time_step(options, 9, 0));
+  loaded.add_agent_step(testing::make_agent_step(options, 9, 0, 40));
+  loaded.add_agent_step(testing::make_agent_step(options, 9, 4, 40));
+  TransitionBatch unlabelled;
+  loaded.gather(ReplayView::D2, {loaded.d2_size() - 1}, unlabelled);
+  EXPECT_TRUE(std::isnan(unlabelled.stored_labels[0]));  // closed, not yet labelled
+  label_all(loaded);
+  expect_labels(loaded);
+  // A store without labels is refused by a file with them, and the other way round.
+  ReplayOptions plain = options;
+  plain.stored_labels = false;
+  ReplayStore other(plain);
+  EXPECT_THROW(other.load(directory_ / "replay.bin"), UsageError);
 }
 
 TEST_F(ReplayFile, SavingOverAnExistingFileReplacesIt) {

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -27,12 +28,15 @@ std::string fresh_temp_dir(const std::string& name) {
   return dir.string();
 }
 
-ProgramResult run_skipframe(const std::string& arguments) {
+ProgramResult run_skipframe(const std::string& arguments) { return run_skipframe_with("", arguments); }
+
+ProgramResult run_skipframe_with(const std::string& environment, const std::string& arguments) {
   // Unique per process and call: ctest runs test processes side by side.
-  static int calls = 0;
+  static std::atomic<int> calls{0};
   const std::filesystem::path scratch =
       fresh_temp_dir("capture_" + std::to_string(::getpid()) + "_" + std::to_string(++calls));
-  const std::string command = std::string(SKIPFRAME_BINARY) + " " + arguments + " >" + (scratch / "out").string() +
+  const std::string command = (environment.empty() ? std::string() : "env " + environment + " ") +
+                              std::string(SKIPFRAME_BINARY) + " " + arguments + " >" + (scratch / "out").string() +
                               " 2>" + (scratch / "err").string() + " </dev/null";
   const int status = std::system(command.c_str());
   ProgramResult result;

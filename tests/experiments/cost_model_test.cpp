@@ -57,6 +57,35 @@ TEST(CostModel, UpdateCostsScaleFromTheBatchTheTableWasMeasuredAt) {
               cost_of(full, "cartpole-swingup__sac__s1").update_s / 4, 1e-6);
 }
 
+// A method the table has not measured is estimated from the nearest measured one and its agent's
+// cost next to SAC's, never refused; so is a run whose [method] swapped a part of its method.
+TEST(CostModel, AMethodWithNoMeasuredCostGetsAnEstimate) {
+  const CostTable table = load_cost_table(default_cost_table_path());
+  ASSERT_EQ(table.pixels.step_ms.count("drq"), 0u);  // drq from pixels: not measured
+  Config config;
+  config.set_string("run.task", "cartpole-swingup");
+  config.set_string("run.obs", "pixels");
+  config.set_int("run.seed", 1);
+  config.set_int("run.env_steps", 100000);
+  std::vector<PresetRun> runs;
+  for (const char* method : {"drq", "sac"}) {
+    config.set_string("run.method", method);
+    runs.push_back(PresetRun{std::string("cartpole-swingup__") + method + "__s1", config});
+  }
+  config.set_string("run.method", "sac");
+  config.set_string("method.agent", "drq");
+  runs.push_back(PresetRun{"cartpole-swingup__sac_as_drq__s1", config});
+  const std::vector<PlannedRun> planned = plan_runs(runs, &table);
+  const RunCost& drq = cost_of(planned, "cartpole-swingup__drq__s1");
+  const RunCost& sac = cost_of(planned, "cartpole-swingup__sac__s1");
+  const RunCost& swapped = cost_of(planned, "cartpole-swingup__sac_as_drq__s1");
+  EXPECT_EQ(sac.basis, "measured");
+  EXPECT_NE(drq.basis.find("estimated"), std::string::npos) << drq.basis;
+  EXPECT_GT(drq.update_s, sac.update_s);  // DrQ's critic steps take two draws each
+  EXPECT_NE(swapped.basis.find("estimated"), std::string::npos) << swapped.basis;
+  EXPECT_NEAR(swapped.update_s, drq.update_s, 1e-9 * drq.update_s);
+}
+
 TEST(CostModel, WhatIsLeftOfARunFollowsItsCheckpoint) {
   const CostTable table = load_cost_table(default_cost_table_path());
   const std::vector<PlannedRun> runs = plan_runs(load_preset("pixels-cartpole-b32").runs, &table);

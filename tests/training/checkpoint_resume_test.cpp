@@ -467,12 +467,15 @@ TEST_F(FinishedStateRun, EditedConfigIsRefused) {
 // file would have: the edit is then what the checkpoint holds, not damage the manifest catches.
 void relist_checkpoint_file(const fs::path& copy, const std::string& name) {
   const fs::path edited = copy / "checkpoint" / name;
-  nlohmann::json manifest = nlohmann::json::parse(slurp(copy / "checkpoint" / "MANIFEST.json"));
+  nlohmann::ordered_json manifest = nlohmann::ordered_json::parse(slurp(copy / "checkpoint" / "MANIFEST.json"));
   for (auto& file : manifest["files"]) {
     if (file["name"] != name) continue;
     file["bytes"] = fs::file_size(edited);
     file["hash"] = manifest_hash(edited);
   }
+  // The manifest's hash of itself, as write_checkpoint computes it.
+  manifest.erase("manifest_hash");
+  manifest["manifest_hash"] = text_hash(manifest.dump());
   std::ofstream(copy / "checkpoint" / "MANIFEST.json") << manifest.dump(2);
 }
 
@@ -580,6 +583,22 @@ TEST_F(FinishedStateRun, OnlyAHalfWrittenCheckpointMeansNoCheckpoint) {
   fs::remove(copy / "checkpoint.tmp-99999-1" / "MANIFEST.json");
   EXPECT_FALSE(find_checkpoint(copy).has_value());
   EXPECT_FALSE(has_checkpoint(copy));
+}
+
+// The last agent step overshoots a budget that is not a multiple of K (504 of 500 at K = 8): a run
+// killed between its final checkpoint and summary.json still resumes, and only writes the summary.
+TEST(CheckpointResume, AFinalCheckpointPastTheBudgetResumes) {
+  Config config = state_run();
+  config.set_int("run.env_steps", 500);
+  config.set_int("run.checkpoint_every", 0);
+  const fs::path dir = fresh_run_dir("overshoot_" + std::to_string(::getpid()));
+  const TrainingSummary first = execute_run(prepare_run(config), dir);
+  ASSERT_EQ(first.env_steps, 504);
+  fs::remove(dir / "summary.json");
+  const TrainingSummary resumed = resume_run(prepare_run(Config::load_file(dir / "config.toml")), dir);
+  EXPECT_EQ(resumed.env_steps, 504);
+  EXPECT_TRUE(fs::exists(dir / "summary.json"));
+  fs::remove_all(dir);
 }
 
 TEST(CheckpointResume, ResumeOfADirectoryThatIsNotARunIsRefused) {
