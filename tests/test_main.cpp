@@ -1,12 +1,17 @@
 // GoogleTest entry point shared by every test binary: the same process set-up as the program.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include "core/util/malloc_tuning.h"
 #include "envs/mujoco_errors.h"
 
 int main(int argc, char** argv) {
   skipframe::tune_malloc();
   skipframe::install_mujoco_error_handlers();
+  // Estimates come from the shipped cost table unless a test says otherwise: the default, this
+  // machine's table, is measured on first use (a minute), and the programs the tests run inherit this.
+  ::setenv("SKIPFRAME_COST_TABLE", SKIPFRAME_SOURCE_DIR "/experiments/costs.toml", 0);
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }

@@ -15,10 +15,6 @@
 namespace skipframe {
 namespace {
 
-double unix_seconds() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
-
 std::string host_name() {
   char name[256] = {};
   if (::gethostname(name, sizeof name - 1) != 0 || name[0] == '\0') return "localhost";
@@ -54,7 +50,7 @@ void TensorBoardLog::begin(const std::filesystem::path& run_dir, const std::stri
   std::filesystem::create_directories(folder, error);
   if (error) usage_error("cannot create {}: {}", folder.string(), error.message());
   sync_directory(run_dir);
-  const double now = unix_seconds();
+  const double now = tensorboard_wall_time();
   std::filesystem::path file = folder / tensorboard_event_file_name(now, host_name());
   // Two files begun in one second (a resume right after a lost tb/): keep both.
   for (int i = 1; std::filesystem::exists(file); ++i) {
@@ -73,7 +69,7 @@ void TensorBoardLog::write_row(const std::string& group, const std::vector<std::
   for (std::size_t i = 1; i < row.size(); ++i) {
     if (!std::isnan(row[i])) scalars.emplace_back(group + "/" + columns[i], row[i]);
   }
-  writer_->write_scalars(static_cast<std::int64_t>(row[0]), unix_seconds(), scalars);
+  writer_->write_scalars(static_cast<std::int64_t>(row[0]), tensorboard_wall_time(), scalars);
 }
 
 std::string TensorBoardLog::file_name() const { return writer_->path().filename().string(); }

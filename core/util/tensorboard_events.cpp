@@ -119,10 +119,6 @@ float to_float32(double value) {
   return static_cast<float>(value);
 }
 
-double seconds_since_epoch() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
-
 std::uint64_t read_little_endian(const unsigned char* bytes, int count) {
   std::uint64_t value = 0;
   for (int i = count - 1; i >= 0; --i) value = (value << 8) | bytes[i];
@@ -174,7 +170,7 @@ TensorBoardEventWriter::TensorBoardEventWriter(const std::filesystem::path& file
   }
   file_ = std::make_unique<DurableAppendFile>(path_, DurableAppendFile::Mode::CreateNew);
   ProtoMessage event;
-  event.float64(kEventWallTime, seconds_since_epoch()).bytes(kEventFileVersion, kFileVersion);
+  event.float64(kEventWallTime, tensorboard_wall_time()).bytes(kEventFileVersion, kFileVersion);
   file_->append(tfrecord(event.encoded()));
 }
 
@@ -212,6 +208,10 @@ std::uint64_t TensorBoardEventWriter::size() const { return file_->size(); }
 
 std::string tensorboard_event_file_name(double wall_time, const std::string& host) {
   return fmt::format("events.out.tfevents.{:010d}.{}", static_cast<long long>(std::floor(wall_time)), host);
+}
+
+double tensorboard_wall_time() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
 }  // namespace skipframe

@@ -55,4 +55,7 @@ class TensorBoardEventWriter {
 // TensorBoard finds event files in a log directory by the "tfevents" in their names.
 std::string tensorboard_event_file_name(double wall_time, const std::string& host);
 
+// Now, as an Event's wall_time: seconds since the Unix epoch.
+double tensorboard_wall_time();
+
 }  // namespace skipframe

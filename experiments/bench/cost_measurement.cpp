@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
+#include <cmath>
 #include <ctime>
 
 #include "core/util/config.h"
@@ -61,22 +63,34 @@ TaskCost measure_task(const std::string& task, const TaskCost& base, const CostM
   return cost;
 }
 
+double measure_step_ms(const std::string& obs, const std::string& method, const CostMeasurementOptions& options,
+                       int batch, const std::vector<std::string>& extra_overrides, nlohmann::ordered_json* report_out) {
+  UpdateBenchmarkRequest request;
+  request.task = options.update_task;
+  request.method = method;
+  request.obs = obs;
+  request.batch = batch;
+  request.threads = options.threads;
+  request.steps = options.steps > 0 ? options.steps : obs == "pixels" ? options.pixel_steps : options.state_steps;
+  request.warmup = options.warmup;
+  request.rates = false;
+  request.overrides = options.overrides;
+  request.overrides.insert(request.overrides.end(), extra_overrides.begin(), extra_overrides.end());
+  nlohmann::ordered_json report = measure_agent_steps(request);
+  const double step_ms = report["ms_per_agent_step"].get<double>();
+  if (report_out != nullptr) *report_out = std::move(report);
+  return step_ms;
+}
+
+// The exponent of cost ~ size^p through two measurements a factor of 4 apart.
+double fitted_exponent(double full_ms, double quarter_ms) { return std::log(full_ms / quarter_ms) / std::log(4.0); }
+
 ObsCost measure_obs(const std::string& obs, const ObsCost& base, const CostMeasurementOptions& options,
                     MeasuredSizes& sizes) {
   ObsCost cost;
   for (const std::string& method : key_names(base.step_ms)) {
-    UpdateBenchmarkRequest request;
-    request.task = options.update_task;
-    request.method = method;
-    request.obs = obs;
-    request.batch = options.batch;
-    request.threads = options.threads;
-    request.steps = options.steps;
-    request.warmup = options.warmup;
-    request.rates = false;
-    request.overrides = options.overrides;
-    const auto report = measure_agent_steps(request);
-    const double step_ms = report["ms_per_agent_step"].get<double>();
+    nlohmann::ordered_json report;
+    const double step_ms = measure_step_ms(obs, method, options, options.batch, {}, &report);
     cost.step_ms[method] = step_ms;
     if (method == "sac") {
       cost.extra_ms = report["critic_update_ms"].get<double>();
@@ -92,6 +106,23 @@ ObsCost measure_obs(const std::string& obs, const ObsCost& base, const CostMeasu
     }
     report_progress(options, fmt::format("{} {}: {:.1f} ms per agent step", obs, method, step_ms));
   }
+  // Small sizes run below the arithmetic's rate: sac once more at a quarter of the size the runs
+  // most often shrink (the batch from pixels, the hidden width from states) gives the exponent.
+  const double full_ms = cost.step_ms.at("sac");
+  if (obs == "pixels" && options.batch >= 8) {
+    const double quarter_ms = measure_step_ms(obs, "sac", options, options.batch / 4, {}, nullptr);
+    cost.batch_exponent = std::clamp(fitted_exponent(full_ms, quarter_ms), 0.3, 1.5);
+    report_progress(options, fmt::format("pixels sac at batch {}: {:.1f} ms per agent step (batch exponent {:.2f})",
+                                         options.batch / 4, quarter_ms, cost.batch_exponent));
+  }
+  if (obs == "states" && sizes.hidden_dim >= 8) {
+    const int quarter = static_cast<int>(sizes.hidden_dim) / 4;
+    const double quarter_ms =
+        measure_step_ms(obs, "sac", options, options.batch, {fmt::format("agent.hidden_dim={}", quarter)}, nullptr);
+    cost.hidden_dim_exponent = std::clamp(fitted_exponent(full_ms, quarter_ms), 0.5, 2.5);
+    report_progress(options, fmt::format("states sac at hidden_dim {}: {:.1f} ms per agent step (hidden_dim exponent {:.2f})",
+                                         quarter, quarter_ms, cost.hidden_dim_exponent));
+  }
   return cost;
 }
 
@@ -105,15 +136,27 @@ std::string toml_string(const std::string& text) {
 std::string obs_section(const std::string& obs, const ObsCost& cost) {
   std::string methods;
   for (const auto& [method, ms] : cost.step_ms) methods += (methods.empty() ? "" : ", ") + method + " = " + cost_number_text(ms);
-  return fmt::format("[update.{}]\nstep_ms = {{ {} }}\nextra_ms = {}\nidm_fit_ms = {}\nact_ms = {}\n", obs, methods,
-                     cost_number_text(cost.extra_ms), cost_number_text(cost.idm_fit_ms), cost_number_text(cost.act_ms));
+  return fmt::format("[update.{}]\nstep_ms = {{ {} }}\nextra_ms = {}\nidm_fit_ms = {}\nact_ms = {}\nbatch_exponent = {:.3f}\n"
+                     "hidden_dim_exponent = {:.3f}\n",
+                     obs, methods, cost_number_text(cost.extra_ms), cost_number_text(cost.idm_fit_ms),
+                     cost_number_text(cost.act_ms), cost.batch_exponent, cost.hidden_dim_exponent);
 }
 
 }  // namespace
 
+CostMeasurementOptions quick_cost_measurement_options() {
+  CostMeasurementOptions options;
+  options.frames = 40;
+  options.pixel_steps = 3;
+  options.state_steps = 60;
+  options.warmup = 1;
+  return options;
+}
+
 CostTable measure_cost_table(const CostTable& base, const CostMeasurementOptions& options) {
   if (options.frames < 1) usage_error("--frames {} is out of range: it must be >= 1", options.frames);
   if (options.batch < 1) usage_error("--batch {} is out of range: it must be >= 1", options.batch);
+  if (options.pixel_steps < 1 || options.state_steps < 1) usage_error("the timed agent steps must be >= 1");
   if (options.steps < 0) usage_error("--steps {} is out of range: it must be >= 1 (0 = the default)", options.steps);
   // extra_ms and act_ms come from sac's measurement and idm_fit_ms from sac_idm's (cost_model.h).
   for (const auto& [obs, cost] : {std::pair<const char*, const ObsCost&>{"pixels", base.pixels}, {"states", base.states}}) {

@@ -24,11 +24,17 @@ struct CostMeasurementOptions {
   std::string update_task = "cheetah-run";  // the task whose frames and action size the updates use
   int batch = 128;
   int threads = 1;
-  int steps = 0;   // timed agent steps per method (0: 6 from pixels, 200 from states)
+  int steps = 0;   // timed agent steps per method, both kinds (0: pixel_steps and state_steps)
+  int pixel_steps = 6, state_steps = 200;
   int warmup = 2;  // untimed agent steps first
   std::vector<std::string> overrides;  // key=value run settings for the updates (agent sizes...)
   std::function<void(const std::string&)> progress;  // one line per measurement, when set
 };
+
+// A table in about a minute instead of several, for the estimates when none was measured on this
+// machine yet (experiments/bench/machine_cost_table.h): 40 frames per task and setting, 3 pixel and
+// 60 state agent steps per method after 1 untimed one.
+CostMeasurementOptions quick_cost_measurement_options();
 
 // The measured table; its methods are the base table's, its tasks `options.tasks` (or the base's).
 // UsageError naming the option and what is allowed for a task the base table lacks or a bad size.

@@ -12,12 +12,15 @@
 #include "core/util/version.h"
 #include "experiments/cli/commands.h"
 #include "experiments/bench/cost_measurement.h"
+#include "experiments/bench/machine_cost_table.h"
 
 namespace skipframe {
 namespace {
 
 struct BenchCostsArgs {
   std::string out;
+  bool quick = false;
+  bool cache = false;
   std::string base;
   CostMeasurementOptions options;
 };
@@ -25,9 +28,9 @@ struct BenchCostsArgs {
 // The command line that reproduces this measurement, for the table's header.
 std::string command_line(const BenchCostsArgs& args) {
   const CostMeasurementOptions& o = args.options;
-  std::string line = fmt::format("skipframe bench costs --frames {} --update-task {} --batch {} --threads {} --steps {} "
-                                 "--warmup {}",
-                                 o.frames, o.update_task, o.batch, o.threads, o.steps, o.warmup);
+  std::string line = fmt::format("skipframe bench costs{} --frames {} --update-task {} --batch {} --threads {} --warmup {}",
+                                 args.quick ? " --quick" : "", o.frames, o.update_task, o.batch, o.threads, o.warmup);
+  if (o.steps > 0) line += fmt::format(" --steps {}", o.steps);
   if (!o.tasks.empty()) line += fmt::format(" --tasks {}", fmt::join(o.tasks, ","));
   for (const std::string& assignment : o.overrides) line += " --set " + assignment;
   return line;
@@ -45,8 +48,13 @@ void run_bench_costs(const BenchCostsArgs& args) {
   CostMeasurementOptions options = args.options;
   options.progress = [](const std::string& line) { fmt::print(stderr, "bench costs: {}\n", line); };
   const CostTable table = measure_cost_table(base, options);
+  if (args.cache) {
+    const std::filesystem::path file = cache_cost_table(table, command_line(args));
+    fmt::print("Wrote {}: `presets` and `sweep` estimate from it on this machine, with this binary.\n", file.string());
+  }
   const std::string text = format_cost_table(table, command_line(args), git_commit());
   if (args.out.empty()) {
+    if (args.cache) return;
     fmt::print("{}", text);
     return;
   }
@@ -80,7 +88,12 @@ void add_bench_costs_command(CLI::App& bench) {
   auto args = std::make_shared<BenchCostsArgs>();
   CostMeasurementOptions& o = args->options;
   command->add_option("--out", args->out, "Write the table here (atomically) and compare it with the base; "
-                                          "without: print the table");
+                                          "without (and without --cache): print the table");
+  command->add_flag("--cache", args->cache, "Write the table where `presets` and `sweep` look for this machine's "
+                                            "and this binary's (~/.cache/skipframe/costs)");
+  command->add_flag("--quick", args->quick, "About a minute: 40 frames per task and setting, 3 pixel and 60 state "
+                                            "agent steps per method after 1 untimed one (what `presets` measures when "
+                                            "there is no table)");
   command->add_option("--base", args->base, "Table whose tasks, methods and bytes per frame are taken "
                                             "(default experiments/costs.toml)");
   command->add_option("--tasks", o.tasks, "Tasks to measure, comma-separated (default: all of the base table's)")
@@ -98,7 +111,17 @@ void add_bench_costs_command(CLI::App& bench) {
       ->capture_default_str();
   command->add_option("--set", o.overrides, "Run setting for the updates, key=value (repeatable; agent sizes "
                                             "are recorded in the table)");
-  command->callback([args] { run_bench_costs(*args); });
+  command->callback([args, command] {
+    if (args->quick) {  // the quick sizes, where not given
+      const CostMeasurementOptions quick = quick_cost_measurement_options();
+      CostMeasurementOptions& o = args->options;
+      if (command->count("--frames") == 0) o.frames = quick.frames;
+      if (command->count("--warmup") == 0) o.warmup = quick.warmup;
+      o.pixel_steps = quick.pixel_steps;
+      o.state_steps = quick.state_steps;
+    }
+    run_bench_costs(*args);
+  });
 }
 
 }  // namespace skipframe

@@ -8,6 +8,7 @@
 
 #include "core/util/errors.h"
 #include "core/util/text_table.h"
+#include "experiments/bench/machine_cost_table.h"
 #include "experiments/cli/commands.h"
 #include "experiments/sweep/run_plan.h"
 
@@ -27,7 +28,8 @@ std::string hours_text(double hours) {
 }
 
 void run_presets(const PresetsArgs& args) {
-  const CostTable costs = load_cost_table(args.costs.empty() ? default_cost_table_path() : std::filesystem::path(args.costs));
+  const ChosenCostTable chosen = choose_cost_table(args.costs);
+  const CostTable& costs = chosen.table;
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   std::vector<std::vector<std::string>> rows;
   for (const std::string& name : preset_names()) {
@@ -53,6 +55,7 @@ void run_presets(const PresetsArgs& args) {
   if (args.json) {
     nlohmann::ordered_json report;
     report["cost_table"] = costs.file.string();
+    report["cost_table_source"] = chosen.source;
     report["machine"] = costs.machine;
     report["measured"] = costs.date;
     report["threads"] = costs.threads;
@@ -65,8 +68,8 @@ void run_presets(const PresetsArgs& args) {
                                  ColumnAlign::Right, ColumnAlign::Left},
                                 args.markdown ? TableStyle::Markdown : TableStyle::Plain));
   fmt::print("\nCPU h: estimated core-hours of all runs ({} thread{} per run as measured; more threads per run "
-             "shorten wall time, not CPU time) from {} ({}, {}). See `skipframe presets --help`.\n",
-             costs.threads, costs.threads == 1 ? "" : "s", costs.file.string(), costs.machine, costs.date);
+             "shorten wall time, not CPU time), from the cost table {}. See `skipframe presets --help`.\n",
+             costs.threads, costs.threads == 1 ? "" : "s", chosen.source);
 }
 
 }  // namespace
@@ -75,7 +78,8 @@ void add_presets_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "presets",
       "List the presets: description, runs and estimated CPU hours\n\n"
-      "Estimate per run (experiments/sweep/cost_model.h), from measured costs in experiments/costs.toml:\n"
+      "Estimate per run (experiments/sweep/cost_model.h), from costs measured on this machine by this binary\n"
+      "(the first call measures them, about a minute, and caches them under ~/.cache/skipframe/costs):\n"
       "  seed phase   seed_agent_steps x env(K)\n"
       "  IDM          idm_pretrain_steps x idm_fit_ms x work          (methods with an IDM)\n"
       "  training     train_agent_steps x (env(K) + (step_ms[method] + (M-1) x extra_ms) x work)\n"
@@ -85,12 +89,13 @@ void add_presets_command(CLI::App& app) {
       "  work = (batch/128) x (image_size/84)^2 x (conv_filters/32)^2 from pixels, (batch/128) x (hidden_dim/1024)^2\n"
       "  from states, against the sizes the table was measured at (its [measurement] batch, image_size,\n"
       "  conv_filters, hidden_dim; these by default). step_ms: one agent step after the seed phase at M = 1.\n"
-      "A table for this machine: `skipframe bench costs --out FILE`, then --costs FILE.\n"
+      "A fuller table for this machine: `skipframe bench costs --cache`; the project's: --costs shipped.\n"
       "GiB/run: the replay store when full (measured zstd bytes per frame) plus 1.5 GiB of process.");
   auto args = std::make_shared<PresetsArgs>();
   command->add_flag("--json", args->json, "Print one JSON object");
   command->add_flag("--markdown", args->markdown, "Print a Markdown table");
-  command->add_option("--costs", args->costs, "Cost table to use instead of experiments/costs.toml");
+  command->add_option("--costs", args->costs, "Cost table to use instead of this machine's (`shipped`: the "
+                                              "project's experiments/costs.toml)");
   command->callback([args] { run_presets(*args); });
 }
 

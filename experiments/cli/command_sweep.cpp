@@ -16,6 +16,7 @@
 
 #include "core/util/errors.h"
 #include "core/util/machine_description.h"
+#include "experiments/bench/machine_cost_table.h"
 #include "experiments/sweep/cost_calibration.h"
 #include "experiments/cli/commands.h"
 #include "experiments/cli/setting_arguments.h"
@@ -113,7 +114,10 @@ void run_sweep_command(const SweepArgs& args) {
     }
   };
   set_threads(runs);
-  const CostTable costs = load_cost_table(args.costs.empty() ? default_cost_table_path() : std::filesystem::path(args.costs));
+  // A Slurm job runs on other machines than this one: its --time comes from the shipped table
+  // (a bound, slurm_script.h) unless --costs names one measured there.
+  const ChosenCostTable chosen = choose_cost_table(args.costs.empty() && args.slurm ? "shipped" : args.costs);
+  const CostTable& costs = chosen.table;
   const std::vector<PlannedRun> planned = plan_runs(runs, &costs);
   const std::filesystem::path program = current_program();
   std::vector<SweepRun> sweep = plan_sweep(planned, args.out, program);
@@ -144,6 +148,7 @@ void run_sweep_command(const SweepArgs& args) {
   fmt::print("sweep of preset {}: {} of its {} runs into {} ({} finished earlier{}), {}; estimated {:.1f} CPU h to go\n",
              preset.name, sweep.size(), preset.runs.size(), args.out, finished, elsewhere,
              args.slurm ? "as a Slurm job array" : fmt::format("{} at a time", args.jobs), remaining_s / 3600);
+  fmt::print("  (cost table: {})\n", chosen.source);
   if (!args.slurm) fmt::print("  ({})\n", calibration_text(calibration));
   // Resumed runs keep the threads they started with, whatever this sweep's split: the runs that
   // start together can then ask for more threads than there are cores, which slows every one of
@@ -257,7 +262,8 @@ void add_sweep_command(CLI::App& app) {
                       "An sbatch option for every task, repeatable: --slurm-opt=--partition=cpu --slurm-opt=--account=me")
       ->allow_extra_args(false);
   command->add_flag("--slurm-no-submit", args->slurm_no_submit, "With --slurm: write the job only");
-  command->add_option("--costs", args->costs, "Cost table for the estimates (default experiments/costs.toml)");
+  command->add_option("--costs", args->costs, "Cost table for the estimates (default: this machine's, measured "
+                                              "once and cached; `shipped`: the project's, the default with --slurm)");
   command->callback([args] { run_sweep_command(*args); });
 }
 

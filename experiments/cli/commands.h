@@ -23,5 +23,6 @@ void add_bench_env_command(CLI::App& bench);
 void add_bench_buffer_command(CLI::App& bench);
 void add_bench_update_command(CLI::App& bench);
 void add_bench_costs_command(CLI::App& bench);
+void add_bench_estimates_command(CLI::App& bench);
 
 }  // namespace skipframe

@@ -76,6 +76,7 @@ int skipframe_main(int argc, const char* const* argv) {
   add_bench_buffer_command(*bench);
   add_bench_update_command(*bench);
   add_bench_costs_command(*bench);
+  add_bench_estimates_command(*bench);
 
   try {
     // An unknown subcommand is named, with the nearest one (CLI11 would only say one is required).

@@ -31,10 +31,15 @@ ObsCost read_obs(const Config& config, const std::string& obs, const std::filesy
   cost.extra_ms = positive(config, prefix + "extra_ms", file);
   cost.act_ms = positive(config, prefix + "act_ms", file);
   cost.idm_fit_ms = positive(config, prefix + "idm_fit_ms", file);
+  if (config.contains(prefix + "batch_exponent")) cost.batch_exponent = positive(config, prefix + "batch_exponent", file);
+  if (config.contains(prefix + "hidden_dim_exponent")) {
+    cost.hidden_dim_exponent = positive(config, prefix + "hidden_dim_exponent", file);
+  }
   return cost;
 }
 
 double ratio_squared(double value, double reference) { return (value / reference) * (value / reference); }
+double ratio_power(double value, double reference, double exponent) { return std::pow(value / reference, exponent); }
 
 }  // namespace
 
@@ -146,10 +151,12 @@ RunCost estimate_run_cost(const TrainerSettings& s, const Config& config, const 
   const double step_ms = step_ms_for(method, needs, obs, cost.basis);
   const MeasuredSizes& measured = table.sizes;
   const double batch = s.batch_size / measured.batch;
+  const double batch_work = ratio_power(s.batch_size, measured.batch, obs.batch_exponent);
   const double work =
-      pixels ? batch * ratio_squared(config.get_double("agent.image_size", 84), measured.image_size) *
+      pixels ? batch_work * ratio_squared(config.get_double("agent.image_size", 84), measured.image_size) *
                    ratio_squared(config.get_double("agent.conv_filters", 32), measured.conv_filters)
-             : batch * ratio_squared(config.get_double("agent.hidden_dim", 1024), measured.hidden_dim);
+             : batch_work * ratio_power(config.get_double("agent.hidden_dim", 1024), measured.hidden_dim,
+                                        obs.hidden_dim_exponent);
 
   const int k = s.action_repeat;
   const int episode = spec.episode_steps;

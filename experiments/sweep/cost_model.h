@@ -11,8 +11,11 @@
 // rendered per agent step (pixels: K for methods that learn from skipped frames, which render
 // every frame, 1 for the others; states: 0), render = (render_size / 100)^2 / render_frames_per_s
 // of the run's render quality, and `work` the update's size relative to the measured one:
-//   pixels  (batch / 128) x (image_size / 84)^2 x (conv_filters / 32)^2   (the convolutions)
-//   states  (batch / 128) x (hidden_dim / 1024)^2                           (the MLPs)
+//   pixels  (batch / 128)^b x (image_size / 84)^2 x (conv_filters / 32)^2   (the convolutions)
+//   states  (batch / 128)^b x (hidden_dim / 1024)^h                           (the MLPs)
+// with b and h the table's batch_exponent and hidden_dim_exponent per kind (1 and 2 where it has
+// none: the arithmetic's; `bench costs` fits them from a second, smaller measurement, since
+// small matrices run below the arithmetic's rate)
 // with 128, 84, 32 and 1024 the sizes the table was measured at (its [measurement] batch,
 // image_size, conv_filters, hidden_dim; these by default). step_ms is a whole agent step after the
 // seed phase at M = 1 (acting and sampling included). Replay insertion (compression) is left out: microseconds per frame against
@@ -42,6 +45,8 @@ struct ObsCost {
   double extra_ms = 0.0;                   // one more extra critic update (M beyond 1)
   double act_ms = 0.0;                     // one action (actor forward, batch 1)
   double idm_fit_ms = 0.0;                 // one IDM pre-training step
+  double batch_exponent = 1.0;             // step cost ~ batch^batch_exponent
+  double hidden_dim_exponent = 2.0;        // step cost ~ hidden_dim^hidden_dim_exponent (states)
 };
 
 // The sizes the update costs were measured at ([measurement]: batch, image_size, conv_filters,

@@ -5,6 +5,8 @@
 
 #include <filesystem>
 
+#include <nlohmann/json.hpp>
+
 #include "core/util/config.h"
 #include "program_runner.h"
 
@@ -52,10 +54,50 @@ TEST(BenchCostsCommand, WritesATableThatEstimatesRuns) {
     }
   }
 
+  // The size exponents fitted from a second, quarter-size measurement of sac, within their bounds.
+  EXPECT_GE(measured.get_double("update.pixels.batch_exponent"), 0.3);
+  EXPECT_LE(measured.get_double("update.pixels.batch_exponent"), 1.5);
+  EXPECT_GE(measured.get_double("update.states.hidden_dim_exponent"), 0.5);
+  EXPECT_LE(measured.get_double("update.states.hidden_dim_exponent"), 2.5);
+
   // A preset on that task is estimated from the new table.
   const auto sweep = run_skipframe("sweep --preset pixels-cartpole-b32 --out " + dir + "/runs --dry-run --costs " + table);
   ASSERT_EQ(sweep.exit_status, 0) << sweep.err;
   EXPECT_NE(sweep.out.find("est."), std::string::npos) << sweep.out;
+}
+
+// `bench costs --cache` writes the table that `presets` and `sweep` then estimate from, on this
+// machine and with this binary, saying how old it is; `--costs shipped` still picks the project's.
+TEST(BenchCostsCommand, TheCachedTableIsWhatPresetsAndSweepEstimateFrom) {
+  const std::string dir = fresh_temp_dir("bench_costs_cache");
+  const std::string environment = "-u SKIPFRAME_COST_TABLE XDG_CACHE_HOME=" + dir + "/cache";
+  const auto measured = testing::run_skipframe_with(
+      environment, "bench costs --cache --quick --frames 2 --steps 1 --warmup 0 " + std::string(kTinyAgent));
+  ASSERT_EQ(measured.exit_status, 0) << measured.err;
+  EXPECT_NE(measured.out.find(dir + "/cache/skipframe/costs/costs-"), std::string::npos) << measured.out;
+  std::string cached;
+  for (const auto& entry : std::filesystem::directory_iterator(dir + "/cache/skipframe/costs")) cached = entry.path().string();
+  ASSERT_FALSE(cached.empty());
+  const Config table = Config::load_file(cached);
+  EXPECT_EQ(table.get_int("measurement.hidden_dim"), 32);
+  EXPECT_NE(table.get_string_list("measurement.commands").at(0).find("bench costs --quick --frames 2"), std::string::npos);
+
+  const auto presets = testing::run_skipframe_with(environment, "presets --json");
+  ASSERT_EQ(presets.exit_status, 0) << presets.err;
+  EXPECT_EQ(presets.err.find("measuring"), std::string::npos) << "nothing is measured again: " << presets.err;
+  const nlohmann::json report = nlohmann::json::parse(presets.out);
+  EXPECT_EQ(report.at("cost_table").get<std::string>(), cached);
+  EXPECT_NE(report.at("cost_table_source").get<std::string>().find("by this binary"), std::string::npos);
+  EXPECT_NE(report.at("cost_table_source").get<std::string>().find(" ago"), std::string::npos);
+
+  const auto sweep = testing::run_skipframe_with(environment, "sweep --preset demo --dry-run --out " + dir + "/runs");
+  ASSERT_EQ(sweep.exit_status, 0) << sweep.err;
+  EXPECT_NE(sweep.out.find("(cost table: measured on this machine by this binary"), std::string::npos) << sweep.out;
+
+  const auto shipped = testing::run_skipframe_with(environment, "presets --json --costs shipped");
+  ASSERT_EQ(shipped.exit_status, 0) << shipped.err;
+  EXPECT_NE(nlohmann::json::parse(shipped.out).at("cost_table").get<std::string>().find("experiments/costs.toml"),
+            std::string::npos);
 }
 
 TEST(BenchCostsCommand, BadInputIsOneClearLineAndWritesNothing) {

@@ -21,13 +21,14 @@ const RunCost& cost_of(const std::vector<PlannedRun>& runs, const std::string& n
   throw std::runtime_error("no run " + name);
 }
 
-// The shipped table with `lines` added to its [measurement] section, written to a fresh file.
-std::filesystem::path shipped_table_with(const std::string& lines, const std::string& name) {
+// The shipped table with `lines` added to its `section` ([measurement] by default), written to a fresh file.
+std::filesystem::path shipped_table_with(const std::string& lines, const std::string& name,
+                                         const std::string& section = "measurement") {
   std::ifstream in(default_cost_table_path());
   std::stringstream text;
   text << in.rdbuf();
   std::string table = text.str();
-  const std::string header = "[measurement]\n";
+  const std::string header = "[" + section + "]\n";
   table.insert(table.find(header) + header.size(), lines);
   const std::filesystem::path file = std::filesystem::temp_directory_path() / ("skipframe_cost_model_" + name + ".toml");
   std::ofstream(file) << table;
@@ -55,6 +56,35 @@ TEST(CostModel, UpdateCostsScaleFromTheBatchTheTableWasMeasuredAt) {
   const std::vector<PlannedRun> small_128 = plan_runs(load_preset("pixels-cartpole-b32").runs, &at_128);
   EXPECT_NEAR(cost_of(small_128, "cartpole-swingup__sac__s1").update_s,
               cost_of(full, "cartpole-swingup__sac__s1").update_s / 4, 1e-6);
+}
+
+// A table's fitted exponents replace the arithmetic's: cost ~ batch^b from pixels, ~ hidden_dim^h
+// from states (1 and 2 where the table has none, as the shipped one).
+TEST(CostModel, FittedSizeExponentsScaleTheUpdates) {
+  const CostTable shipped = load_cost_table(default_cost_table_path());
+  EXPECT_EQ(shipped.pixels.batch_exponent, 1.0);
+  EXPECT_EQ(shipped.states.hidden_dim_exponent, 2.0);
+  const CostTable fitted_states =
+      load_cost_table(shipped_table_with("hidden_dim_exponent = 1.0\n", "hidden_exponent", "update.states"));
+  const CostTable fitted_pixels =
+      load_cost_table(shipped_table_with("batch_exponent = 0.5\n", "batch_exponent", "update.pixels"));
+  EXPECT_EQ(fitted_states.states.hidden_dim_exponent, 1.0);
+  EXPECT_EQ(fitted_pixels.pixels.batch_exponent, 0.5);
+
+  // The demo's state runs are at hidden_dim 256, a quarter of the measured 1024: (1/4)^1 against (1/4)^2.
+  const std::vector<PresetRun> demo = load_preset("demo").runs;
+  const std::vector<PlannedRun> under_shipped = plan_runs(demo, &shipped);
+  const std::vector<PlannedRun> under_fitted = plan_runs(demo, &fitted_states);
+  const RunCost& arithmetic = cost_of(under_shipped, "cartpole-swingup__sac__states__s1");
+  const RunCost& fitted = cost_of(under_fitted, "cartpole-swingup__sac__states__s1");
+  EXPECT_NEAR(fitted.update_s, 4 * arithmetic.update_s, 1e-9 * fitted.update_s);
+  EXPECT_NEAR(fitted.train_env_s, arithmetic.train_env_s, 1e-9 * fitted.train_env_s);
+
+  // Batch 32 against the measured 128 from pixels: (1/4)^0.5 = 1/2 of the batch-128 run's updates.
+  const std::vector<PlannedRun> full = plan_runs(load_preset("pixels-cartpole").runs, &fitted_pixels);
+  const std::vector<PlannedRun> small = plan_runs(load_preset("pixels-cartpole-b32").runs, &fitted_pixels);
+  EXPECT_NEAR(cost_of(small, "cartpole-swingup__sac__s1").update_s, cost_of(full, "cartpole-swingup__sac__s1").update_s / 2,
+              1e-6);
 }
 
 // A method the table has not measured is estimated from the nearest measured one and its agent's
