@@ -328,7 +328,7 @@ std::vector<PresetRun> expand_grid(const std::vector<PresetRun>& runs, const std
       for (const std::string& value : grid.values) {
         Expanded copy = entry;
         copy.run.config.set_from_text(grid.key + "=" + value);
-        const std::string label = leaf + "=" + copy.run.config.value_text(grid.key);
+        const std::string label = leaf + "=" + copy.run.config.value_argument(grid.key);  // joint, not 'joint'
         const std::string variant = copy.run.config.get_string("run.variant", "");
         copy.labels += "__" + grid_label(label);
         copy.run.config.set_string("run.variant", variant.empty() ? label : variant + " " + label);
@@ -375,6 +375,15 @@ RunFilter parse_filter(const std::string& filter) {
 bool run_matches(const Config& config, const RunFilter& filter) {
   if (!config.contains(filter.key)) return false;
   if (setting_equals(config, filter.key, filter.value)) return true;
+  if (filter.key == "run.variant") {  // a grid's runs keep their preset's variant as its first word
+    std::istringstream words(config.get_string("run.variant"));
+    for (std::string word; words >> word;) {
+      if (word == filter.value || std::find(filter.alternatives.begin(), filter.alternatives.end(), word) !=
+                                      filter.alternatives.end()) {
+        return true;
+      }
+    }
+  }
   return std::any_of(filter.alternatives.begin(), filter.alternatives.end(),
                      [&](const std::string& alternative) { return setting_equals(config, filter.key, alternative); });
 }

@@ -156,6 +156,27 @@ TEST(SettableKeys, TheTasksDefaultIsNoPlaceholderValue) {
   }
 }
 
+// A string's grid label is its bare word, and the preset's own variants still select its runs.
+TEST(SweepGrid, StringValuesNameRunsBareAndVariantsStillFilter) {
+  const Config preset = Config::parse(
+      "description = 'g'\ntasks = ['cartpole-swingup']\nmethods = ['sac_idm']\nseeds = [1]\n[run]\nobs = 'states'\n"
+      "[[variant]]\nname = 'small'\nagent = { hidden_dim = 64 }\n[[variant]]\nname = 'large'\n",
+      "g.toml");
+  const Preset expanded = expand_preset(preset, "g");
+  const std::vector<PresetRun> runs = expand_grid(expanded.runs, {"agent.idm_update=joint,sequential"});
+  ASSERT_EQ(runs.size(), 4u);
+  std::set<std::string> names;
+  for (const PresetRun& run : runs) names.insert(run.name);
+  EXPECT_TRUE(names.count("cartpole-swingup__sac_idm__small__idm_update=joint__s1")) << *names.begin();
+  EXPECT_TRUE(names.count("cartpole-swingup__sac_idm__large__idm_update=sequential__s1")) << *names.rbegin();
+  const std::vector<PresetRun> small = filter_runs(runs, {"run.variant=small"});
+  ASSERT_EQ(small.size(), 2u);
+  for (const PresetRun& run : small) EXPECT_EQ(run.config.get_int("agent.hidden_dim"), 64) << run.name;
+  EXPECT_EQ(filter_runs(runs, {"run.variant=small,large"}).size(), 4u);
+  EXPECT_EQ(filter_runs(runs, {"run.variant=small idm_update=joint"}).size(), 1u);
+  EXPECT_EQ(filter_runs(runs, {"run.variant=medium"}).size(), 0u);
+}
+
 TEST(SweepGrid, ExpandsToTheCrossProductNamedByItsValues) {
   const Config preset = Config::parse(
       "description = 'grid'\ntasks = ['cartpole-swingup']\nmethods = ['sac', 'sac_avg']\nseeds = [1, 2, 3, 4, 5]\n"
