@@ -33,8 +33,22 @@ TensorBoardLog::TensorBoardLog(const std::filesystem::path& run_dir, const std::
   std::error_code error;
   const bool there = std::filesystem::is_regular_file(file, error) && std::filesystem::file_size(file, error) >= bytes;
   if (there && file_name.find('/') == std::string::npos) {
-    writer_ = std::make_unique<TensorBoardEventWriter>(file, bytes);
-    return;
+    try {
+      writer_ = std::make_unique<TensorBoardEventWriter>(file, bytes);
+      return;
+    } catch (const UsageError& damaged) {
+      // A derived log must not stop the run: the file goes out of tb/ (TensorBoard would read it
+      // beside the new one) and eval.csv and train.csv keep every value.
+      const std::filesystem::path aside = run_dir / "tb.corrupt" / file_name;
+      std::filesystem::create_directories(aside.parent_path(), error);
+      if (!error) std::filesystem::rename(file, aside, error);
+      if (error) usage_error("{}; moving it out of the way failed too: {}", damaged.what(), error.message());
+      say("warning: the run's TensorBoard log cannot go on ({}): it is moved to {} and goes on in a new file "
+          "(eval.csv and train.csv hold every value)",
+          damaged.what(), aside.string());
+      begin(run_dir, config_text);
+      return;
+    }
   }
   say("warning: {} is missing or shorter than the checkpoint's {} bytes: the run's TensorBoard log goes on in a new "
       "file",

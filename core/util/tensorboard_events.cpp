@@ -143,6 +143,16 @@ void require_record_boundary(const std::filesystem::path& file, std::uint64_t ke
     }
     const std::uint64_t length = read_little_endian(header, 8);
     if (length > keep_bytes - offset - kHeaderBytes) break;  // runs past keep_bytes (and guards the sum)
+    if (length + kFooterBytes > keep_bytes - offset - kHeaderBytes) break;
+    std::string data(static_cast<std::size_t>(length), '\0');
+    unsigned char footer[kFooterBytes];
+    if (!in.read(data.data(), static_cast<std::streamsize>(length)) ||
+        !in.read(reinterpret_cast<char*>(footer), kFooterBytes)) {
+      break;
+    }
+    if (masked_crc32c(data) != read_little_endian(footer, 4)) {
+      usage_error("cannot resume: {} is corrupt (bad record data at byte {})", file.string(), offset);
+    }
     offset += kHeaderBytes + length + kFooterBytes;
   }
   if (offset != keep_bytes) {

@@ -62,6 +62,7 @@ std::vector<std::string> expand_filters(const std::vector<std::string>& filters)
 }
 
 std::string hours_text(double seconds) {
+  if (seconds < 90) return fmt::format("{:.0f} s", seconds);
   return seconds < 3600 ? fmt::format("{:.0f} min", seconds / 60) : fmt::format("{:.1f} h", seconds / 3600);
 }
 

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <sstream>
 #include <string>
@@ -172,6 +173,28 @@ TEST_F(TensorBoardRun, ALostEventFileGoesOnInANewOneAndSaysSo) {
   ASSERT_EQ(resumed.exit_status, 0) << resumed.err;
   EXPECT_NE(resumed.err.find("TensorBoard log goes on in a new file"), std::string::npos) << resumed.err;
   const std::vector<ReadEvent> events = testing::read_events(event_file(run));
+  EXPECT_EQ(events[0].file_version.value_or(""), "brain.Event:2");
+}
+
+// A damaged event file does not stop the run: it is moved out of tb/ and the log goes on anew.
+TEST_F(TensorBoardRun, ADamagedEventFileIsMovedAsideAndTheRunGoesOn) {
+  const fs::path run = *root_ / "damaged";
+  fs::copy(*root_ / "reference", run, fs::copy_options::recursive);
+  fs::remove(run / "summary.json");  // resumable from its final checkpoint
+  const fs::path damaged = event_file(run);
+  {
+    std::fstream file(damaged, std::ios::binary | std::ios::in | std::ios::out);
+    file.seekp(200);
+    const int byte = file.peek();
+    file.seekp(200);
+    file.put(static_cast<char>(byte ^ 0xff));
+  }
+  const ProgramResult resumed = run_skipframe("train --resume " + run.string());
+  ASSERT_EQ(resumed.exit_status, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("is corrupt"), std::string::npos) << resumed.err;
+  EXPECT_NE(resumed.err.find("goes on in a new file"), std::string::npos) << resumed.err;
+  EXPECT_TRUE(fs::exists(run / "tb.corrupt" / damaged.filename()));
+  const std::vector<ReadEvent> events = testing::read_events(event_file(run));  // the new one, whole
   EXPECT_EQ(events[0].file_version.value_or(""), "brain.Event:2");
 }
 

@@ -281,6 +281,25 @@ TEST(TensorBoard, RefusesACheckpointInsideARecordAMissingFileAndOverwriting) {
   EXPECT_NE(not_events_message.find(not_events.string()), std::string::npos) << not_events_message;
 }
 
+TEST(TensorBoard, RefusesAResumeOverARecordWhoseDataIsCorrupt) {
+  const auto path = fresh_file("corrupt_data");
+  std::uint64_t first_record = 0;
+  {
+    TensorBoardEventWriter writer(path);
+    first_record = writer.size();
+    writer.write_scalars(1, 1.0, {{"reward", 1}});
+  }
+  const std::uint64_t size = std::filesystem::file_size(path);
+  {
+    std::fstream file(path, std::ios::binary | std::ios::in | std::ios::out);
+    file.seekp(static_cast<std::streamoff>(first_record + 12 + 3));  // inside the second record's data
+    file.put('\x7f');
+  }
+  const std::string message = usage_error_message([&] { TensorBoardEventWriter{path, size}; });
+  EXPECT_NE(message.find("bad record data at byte " + std::to_string(first_record)), std::string::npos) << message;
+  EXPECT_EQ(std::filesystem::file_size(path), size);
+}
+
 TEST(TensorBoard, EventFileNameFollowsTensorFlow) {
   EXPECT_EQ(tensorboard_event_file_name(1700000000.9, "node7"), "events.out.tfevents.1700000000.node7");
   // TensorFlow pads the seconds to ten digits.
