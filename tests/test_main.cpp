@@ -11,7 +11,8 @@ int main(int argc, char** argv) {
   skipframe::install_mujoco_error_handlers();
   // Estimates come from the shipped cost table unless a test says otherwise: the default, this
   // machine's table, is measured on first use (a minute), and the programs the tests run inherit this.
-  ::setenv("SKIPFRAME_COST_TABLE", SKIPFRAME_SOURCE_DIR "/experiments/costs.toml", 0);
+  const char* table = std::getenv("SKIPFRAME_COST_TABLE");
+  if (table == nullptr || *table == '\0') ::setenv("SKIPFRAME_COST_TABLE", SKIPFRAME_SOURCE_DIR "/experiments/costs.toml", 1);
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }

@@ -37,15 +37,24 @@ TensorBoardLog::TensorBoardLog(const std::filesystem::path& run_dir, const std::
       writer_ = std::make_unique<TensorBoardEventWriter>(file, bytes);
       return;
     } catch (const UsageError& damaged) {
-      // A derived log must not stop the run: the file goes out of tb/ (TensorBoard would read it
-      // beside the new one) and eval.csv and train.csv keep every value.
-      const std::filesystem::path aside = run_dir / "tb.corrupt" / file_name;
+      // A derived log must not stop the run: the file goes out of tb/ under a name without
+      // "tfevents" (TensorBoard reads every such file below its --logdir), and eval.csv and
+      // train.csv keep every value.
+      std::string name = file_name;
+      if (const auto at = name.find("tfevents"); at != std::string::npos) name.replace(at, 8, "damaged");
+      std::filesystem::path aside = run_dir / "tb.corrupt" / name;
+      for (int i = 1; std::filesystem::exists(aside, error); ++i) aside = run_dir / "tb.corrupt" / (name + "." + std::to_string(i));
       std::filesystem::create_directories(aside.parent_path(), error);
       if (!error) std::filesystem::rename(file, aside, error);
-      if (error) usage_error("{}; moving it out of the way failed too: {}", damaged.what(), error.message());
-      say("warning: the run's TensorBoard log cannot go on ({}): it is moved to {} and goes on in a new file "
-          "(eval.csv and train.csv hold every value)",
-          damaged.what(), aside.string());
+      if (error) {
+        say("warning: the run's TensorBoard log cannot go on ({}), nor be moved out of tb/ ({}): it goes on in a new "
+            "file beside it (eval.csv and train.csv hold every value)",
+            damaged.what(), error.message());
+      } else {
+        say("warning: the run's TensorBoard log cannot go on ({}): it is moved to {} and goes on in a new file "
+            "(eval.csv and train.csv hold every value)",
+            damaged.what(), aside.string());
+      }
       begin(run_dir, config_text);
       return;
     }

@@ -82,9 +82,6 @@ double measure_step_ms(const std::string& obs, const std::string& method, const 
   return step_ms;
 }
 
-// The exponent of cost ~ size^p through two measurements a factor of 4 apart.
-double fitted_exponent(double full_ms, double quarter_ms) { return std::log(full_ms / quarter_ms) / std::log(4.0); }
-
 ObsCost measure_obs(const std::string& obs, const ObsCost& base, const CostMeasurementOptions& options,
                     MeasuredSizes& sizes) {
   ObsCost cost;
@@ -110,16 +107,17 @@ ObsCost measure_obs(const std::string& obs, const ObsCost& base, const CostMeasu
   // most often shrink (the batch from pixels, the hidden width from states) gives the exponent.
   const double full_ms = cost.step_ms.at("sac");
   if (obs == "pixels" && options.batch >= 8) {
-    const double quarter_ms = measure_step_ms(obs, "sac", options, options.batch / 4, {}, nullptr);
-    cost.batch_exponent = std::clamp(fitted_exponent(full_ms, quarter_ms), 0.3, 1.5);
+    const int quarter = options.batch / 4;
+    const double quarter_ms = measure_step_ms(obs, "sac", options, quarter, {}, nullptr);
+    cost.batch_exponent = fitted_size_exponent(full_ms, options.batch, quarter_ms, quarter, 1.0);
     report_progress(options, fmt::format("pixels sac at batch {}: {:.1f} ms per agent step (batch exponent {:.2f})",
-                                         options.batch / 4, quarter_ms, cost.batch_exponent));
+                                         quarter, quarter_ms, cost.batch_exponent));
   }
   if (obs == "states" && sizes.hidden_dim >= 8) {
     const int quarter = static_cast<int>(sizes.hidden_dim) / 4;
     const double quarter_ms =
         measure_step_ms(obs, "sac", options, options.batch, {fmt::format("agent.hidden_dim={}", quarter)}, nullptr);
-    cost.hidden_dim_exponent = std::clamp(fitted_exponent(full_ms, quarter_ms), 0.5, 2.5);
+    cost.hidden_dim_exponent = fitted_size_exponent(full_ms, sizes.hidden_dim, quarter_ms, quarter, 2.0);
     report_progress(options, fmt::format("states sac at hidden_dim {}: {:.1f} ms per agent step (hidden_dim exponent {:.2f})",
                                          quarter, quarter_ms, cost.hidden_dim_exponent));
   }
@@ -143,6 +141,13 @@ std::string obs_section(const std::string& obs, const ObsCost& cost) {
 }
 
 }  // namespace
+
+double fitted_size_exponent(double full_ms, double full_size, double small_ms, double small_size, double arithmetic) {
+  const double exponent = std::log(full_ms / small_ms) / std::log(full_size / small_size);
+  // Noise can make the smaller measurement no faster: no fit then, rather than a wild one.
+  if (!std::isfinite(exponent) || !(small_ms < full_ms) || !(small_size < full_size)) return arithmetic;
+  return std::clamp(exponent, 0.3, 2.5);
+}
 
 CostMeasurementOptions quick_cost_measurement_options() {
   CostMeasurementOptions options;

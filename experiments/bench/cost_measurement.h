@@ -31,7 +31,12 @@ struct CostMeasurementOptions {
   std::function<void(const std::string&)> progress;  // one line per measurement, when set
 };
 
-// A table in about a minute instead of several, for the estimates when none was measured on this
+// The exponent p of cost ~ size^p through two measurements (full_ms at full_size, small_ms at
+// small_size), clamped to [0.3, 2.5]; `arithmetic` when the two cannot give one (the smaller not
+// faster, or not finite).
+double fitted_size_exponent(double full_ms, double full_size, double small_ms, double small_size, double arithmetic);
+
+// A table in 1-3 minutes instead of 5-9 (2-core VMs), for the estimates when none was measured on this
 // machine yet (experiments/bench/machine_cost_table.h): 40 frames per task and setting, 3 pixel and
 // 60 state agent steps per method after 1 untimed one.
 CostMeasurementOptions quick_cost_measurement_options();

@@ -9,16 +9,21 @@
 
 namespace skipframe {
 
-EstimateChecks check_estimates(const std::vector<std::filesystem::path>& paths, const CostTable& table) {
+EstimateChecks check_estimates(const std::vector<std::filesystem::path>& directories, const CostTable& table) {
   EstimateChecks checks;
-  for (const std::filesystem::path& directory : find_run_directories(paths)) {
+  for (const std::filesystem::path& directory : directories) {
     const std::optional<RunSummary> summary = read_run_summary(directory / "summary.json");
     if (!summary || !(summary->wall_s > 0.0)) {
       checks.skipped.push_back(fmt::format("{}: not finished (no summary.json with its wall time)", directory.string()));
       continue;
     }
-    const Config config = Config::load_file(directory / "config.toml");
-    const std::vector<PlannedRun> planned = plan_runs({PresetRun{directory.filename().string(), config}}, &table);
+    std::vector<PlannedRun> planned;
+    try {  // a run this binary cannot cost (an older config, a task the table lacks) is named, not fatal
+      planned = plan_runs({PresetRun{directory.filename().string(), Config::load_file(directory / "config.toml")}}, &table);
+    } catch (const UsageError& error) {
+      checks.skipped.push_back(fmt::format("{}: cannot be estimated: {}", directory.string(), error.what()));
+      continue;
+    }
     const PlannedRun& run = planned.front();
     EstimateCheck check;
     check.directory = directory;

@@ -30,7 +30,8 @@ struct EstimateChecks {
   std::vector<std::string> skipped;  // "DIR: why" for runs not finished or not measured
 };
 
-// Every run directory under `paths` (find_run_directories). UsageError when none can be compared.
-EstimateChecks check_estimates(const std::vector<std::filesystem::path>& paths, const CostTable& table);
+// Each of `directories` (find_run_directories' run directories); a run that is not finished or
+// cannot be costed goes to `skipped` with why. UsageError when none can be compared.
+EstimateChecks check_estimates(const std::vector<std::filesystem::path>& directories, const CostTable& table);
 
 }  // namespace skipframe

@@ -1,7 +1,10 @@
 #include "experiments/bench/machine_cost_table.h"
 
 #include <fmt/format.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cctype>
 #include <cstdint>
@@ -45,6 +48,26 @@ std::string file_safe(std::string text) {
 
 void default_note(const std::string& line) { fmt::print(stderr, "{}\n", line); }
 
+// A blocking exclusive flock on `file` for as long as it lives; none (nothing held) when the file
+// cannot be opened.
+class MeasuringLock {
+ public:
+  explicit MeasuringLock(const std::filesystem::path& file) : fd_(::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644)) {
+    if (fd_ >= 0 && ::flock(fd_, LOCK_EX) != 0) {
+      ::close(fd_);
+      fd_ = -1;
+    }
+  }
+  ~MeasuringLock() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  MeasuringLock(const MeasuringLock&) = delete;
+  MeasuringLock& operator=(const MeasuringLock&) = delete;
+
+ private:
+  int fd_;
+};
+
 }  // namespace
 
 std::optional<std::filesystem::path> cost_cache_directory() {
@@ -71,13 +94,17 @@ std::string file_age_text(const std::filesystem::path& file) {
   return fmt::format("{:.0f} days", seconds / 86400);
 }
 
-std::filesystem::path cache_cost_table(const CostTable& table, const std::string& command) {
+std::filesystem::path prepare_cost_cache() {
   const auto directory = cost_cache_directory();
   if (!directory) usage_error("--cache: neither XDG_CACHE_HOME nor HOME is set (an absolute path), so there is no cache folder");
   std::error_code error;
   std::filesystem::create_directories(*directory, error);
   if (error) usage_error("--cache: cannot create {}: {}", directory->string(), error.message());
-  const std::filesystem::path file = cached_cost_table_path(*directory);
+  return *directory;
+}
+
+std::filesystem::path cache_cost_table(const CostTable& table, const std::string& command) {
+  const std::filesystem::path file = cached_cost_table_path(prepare_cost_cache());
   write_file_atomically(file, format_cost_table(table, command, git_commit()));
   return file;
 }
@@ -97,24 +124,44 @@ ChosenCostTable choose_cost_table(const std::string& costs_option, const CostTab
     return given(file, "SKIPFRAME_COST_TABLE");
   }
 
+  const CostTable base = load_cost_table(shipped);
   const auto directory = cost_cache_directory();
-  if (directory) {
+  // Two processes that find no table measure one, not two: the second waits and reads the first's.
+  std::optional<MeasuringLock> lock;
+  const auto read_cached = [&]() -> std::optional<ChosenCostTable> {
+    if (!directory) return std::nullopt;
     const std::filesystem::path cached = cached_cost_table_path(*directory);
-    if (std::filesystem::exists(cached)) {
-      try {
-        ChosenCostTable chosen{load_cost_table(cached), ""};
-        chosen.source = fmt::format("measured on this machine by this binary {} ago: {}", file_age_text(cached),
-                                    cached.string());
-        return chosen;
-      } catch (const UsageError& error) {
-        note(fmt::format("the cached cost table cannot be read ({}): measuring it again", error.what()));
+    std::error_code error;
+    if (!std::filesystem::is_regular_file(cached, error)) return std::nullopt;
+    try {
+      ChosenCostTable chosen{load_cost_table(cached), ""};
+      for (const auto& task : base.tasks) {
+        if (chosen.table.tasks.count(task.first) == 0) {
+          note(fmt::format("the cached cost table {} has no [task.{}]: measuring a whole one", cached.string(),
+                           task.first));
+          return std::nullopt;
+        }
       }
+      chosen.source = fmt::format("measured on this machine by this binary {} ago: {}", file_age_text(cached),
+                                  cached.string());
+      return chosen;
+    } catch (const UsageError& error) {
+      note(fmt::format("the cached cost table cannot be read ({}): measuring it again", error.what()));
+      return std::nullopt;
+    }
+  };
+  if (auto cached = read_cached()) return *cached;
+  if (directory) {
+    std::error_code error;
+    std::filesystem::create_directories(*directory, error);
+    if (!error) {
+      lock.emplace(*directory / ".measuring.lock");
+      if (auto cached = read_cached()) return *cached;  // measured by another process meanwhile
     }
   }
 
-  const CostTable base = load_cost_table(shipped);
   note(fmt::format("no cost table measured on this machine by this binary yet: measuring one for the estimates "
-                   "(`{}`, about a minute, once{})",
+                   "(`{}`, 1-3 minutes, once{})",
                    kQuickCommand, directory ? "; cached in " + directory->string() : ""));
   CostTable measured;
   try {

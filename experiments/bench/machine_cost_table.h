@@ -5,12 +5,14 @@
 // In order:
 //   1. --costs FILE (the word `shipped`: experiments/costs.toml, the table the project ships);
 //   2. SKIPFRAME_COST_TABLE, a file;
-//   3. the table cached for this machine and binary, under $XDG_CACHE_HOME/skipframe/costs/
+//   3. the table cached for this machine and binary (one that lacks a task of the shipped table
+//      counts as none), under $XDG_CACHE_HOME/skipframe/costs/
 //      (~/.cache/skipframe/costs/ without it): its name holds the commit and a hash of the
 //      machine's description and of the executable's size and modification time, so another
 //      machine, or a rebuilt binary, measures its own;
-//   4. none cached: a short `bench costs --quick` now (about a minute, said on stderr), written
-//      there for the next call. Where it cannot be written, the table is used all the same; where
+//   4. none cached: a short `bench costs --quick` now (1-3 minutes, said on stderr), written
+//      there for the next call; a second process that finds none meanwhile waits for it (a lock in
+//      the cache folder) and reads it. Where it cannot be written, the table is used all the same; where
 //      the measurement fails, the shipped table is, with one line saying why.
 // The shipped table also supplies what a machine does not change: the methods to measure and the
 // replay store's bytes per frame.
@@ -45,6 +47,10 @@ std::string file_age_text(const std::filesystem::path& file);
 using CostTableMeasurer = std::function<CostTable(const CostTable& shipped)>;
 ChosenCostTable choose_cost_table(const std::string& costs_option, const CostTableMeasurer& measure = nullptr,
                                   const std::function<void(const std::string&)>& note = nullptr);
+
+// The cache folder, created: UsageError naming --cache when there is none or it cannot be made
+// (`bench costs --cache` asks before it measures).
+std::filesystem::path prepare_cost_cache();
 
 // Writes `table` where choose_cost_table looks for this machine's and binary's (`bench costs
 // --cache`). UsageError when there is no cache folder; the write is checked.

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "core/util/atomic_file.h"
+#include "core/util/errors.h"
 #include "core/util/version.h"
 #include "experiments/cli/commands.h"
 #include "experiments/bench/cost_measurement.h"
@@ -44,6 +45,12 @@ void print_ratio(const std::string& what, double measured, double base, bool rat
 }
 
 void run_bench_costs(const BenchCostsArgs& args) {
+  if (args.cache) {
+    // The cached table is what presets and sweep estimate every preset from: it must be whole.
+    if (!args.options.tasks.empty()) usage_error("--cache measures every task: leave out --tasks (or write --out FILE)");
+    if (!args.base.empty()) usage_error("--cache measures from the shipped table: leave out --base (or write --out FILE)");
+    prepare_cost_cache();  // before minutes of measuring
+  }
   const CostTable base = load_cost_table(args.base.empty() ? default_cost_table_path() : std::filesystem::path(args.base));
   CostMeasurementOptions options = args.options;
   options.progress = [](const std::string& line) { fmt::print(stderr, "bench costs: {}\n", line); };
@@ -91,7 +98,7 @@ void add_bench_costs_command(CLI::App& bench) {
                                           "without (and without --cache): print the table");
   command->add_flag("--cache", args->cache, "Write the table where `presets` and `sweep` look for this machine's "
                                             "and this binary's (~/.cache/skipframe/costs)");
-  command->add_flag("--quick", args->quick, "About a minute: 40 frames per task and setting, 3 pixel and 60 state "
+  command->add_flag("--quick", args->quick, "1-3 minutes: 40 frames per task and setting, 3 pixel and 60 state "
                                             "agent steps per method after 1 untimed one (what `presets` measures when "
                                             "there is no table)");
   command->add_option("--base", args->base, "Table whose tasks, methods and bytes per frame are taken "
@@ -105,7 +112,8 @@ void add_bench_costs_command(CLI::App& bench) {
       ->capture_default_str();
   command->add_option("--threads", o.threads, "LibTorch intra-op threads (the table records it)")
       ->check(CLI::Range(1, 256))->capture_default_str();
-  command->add_option("--steps", o.steps, "Timed agent steps per method (0: 6 from pixels, 200 from states)")
+  command->add_option("--steps", o.steps, "Timed agent steps per method (0: 6 from pixels, 200 from states; "
+                                          "with --quick 3 and 60)")
       ->capture_default_str();
   command->add_option("--warmup", o.warmup, "Untimed agent steps first")->check(CLI::Range(0, 1000))
       ->capture_default_str();

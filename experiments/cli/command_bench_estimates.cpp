@@ -12,6 +12,7 @@
 #include "experiments/bench/estimate_check.h"
 #include "experiments/bench/machine_cost_table.h"
 #include "experiments/cli/commands.h"
+#include "experiments/report/run_results.h"
 
 namespace skipframe {
 namespace {
@@ -27,9 +28,11 @@ struct BenchEstimatesArgs {
 std::string minutes_text(double seconds) { return fmt::format("{:.1f}", seconds / 60.0); }
 
 void run_bench_estimates(const BenchEstimatesArgs& args) {
+  // The runs first: a wrong path fails before a cost table is measured.
+  const std::vector<std::filesystem::path> runs_found =
+      find_run_directories(std::vector<std::filesystem::path>(args.paths.begin(), args.paths.end()));
   const ChosenCostTable chosen = choose_cost_table(args.costs);
-  const EstimateChecks checks =
-      check_estimates(std::vector<std::filesystem::path>(args.paths.begin(), args.paths.end()), chosen.table);
+  const EstimateChecks checks = check_estimates(runs_found, chosen.table);
   const std::string here = describe_machine();
   nlohmann::ordered_json report;
   report["cost_table"] = chosen.table.file.string();

@@ -42,6 +42,13 @@ void run_demo(const DemoArgs& args) {
     }
     std::filesystem::create_directories(dir);
     fmt::print("[{}/{}] {}\n", i + 1, preset.runs.size(), preset.runs[i].name);
+    if (prepared[i].settings.obs == "pixels" && args.preset == "demo") {
+      fmt::print("  (from pixels, {} env steps take about as long as a state run's tens of thousands: every frame is "
+                 "rendered in software and the networks are convolutional; it shows the pixel pipeline working, too "
+                 "short to learn)\n",
+                 prepared[i].settings.env_steps);
+    }
+    std::fflush(stdout);
     execute_run(prepared[i], dir);  // says its result
   }
   const std::vector<CurveGroup> groups = group_runs(load_runs({out}));

@@ -1,6 +1,6 @@
 // `skipframe presets [--json] [--markdown]`: the shipped presets with their description, number of
-// runs and estimated CPU hours (experiments/sweep/cost_model.h: measured per-step costs from
-// experiments/costs.toml). Every run of every preset is resolved on the way, so a preset
+// runs and estimated CPU hours (experiments/sweep/cost_model.h: measured per-step costs from the
+// cost table of this machine and binary, experiments/bench/machine_cost_table.h). Every run of every preset is resolved on the way, so a preset
 // that lists a bad key or value is reported here too.
 #include <fmt/format.h>
 
@@ -79,16 +79,17 @@ void add_presets_command(CLI::App& app) {
       "presets",
       "List the presets: description, runs and estimated CPU hours\n\n"
       "Estimate per run (experiments/sweep/cost_model.h), from costs measured on this machine by this binary\n"
-      "(the first call measures them, about a minute, and caches them under ~/.cache/skipframe/costs):\n"
+      "(the first call measures them, 1-3 minutes, and caches them under ~/.cache/skipframe/costs):\n"
       "  seed phase   seed_agent_steps x env(K)\n"
       "  IDM          idm_pretrain_steps x idm_fit_ms x work          (methods with an IDM)\n"
       "  training     train_agent_steps x (env(K) + (step_ms[method] + (M-1) x extra_ms) x work)\n"
-      "  evaluation   evaluations x episodes x (E x physics + ceil(E/K) x (render + act_ms x work/batch))\n"
+      "  evaluation   evaluations x episodes x (E x physics + ceil(E/K) x (render + act_ms x network work))\n"
       "  env(K) = K x physics + R x render; R = frames rendered per agent step: K for methods that learn\n"
       "  from skipped frames, 1 for the others, 0 from states; render scales with (render_size/100)^2.\n"
-      "  work = (batch/128) x (image_size/84)^2 x (conv_filters/32)^2 from pixels, (batch/128) x (hidden_dim/1024)^2\n"
-      "  from states, against the sizes the table was measured at (its [measurement] batch, image_size,\n"
-      "  conv_filters, hidden_dim; these by default). step_ms: one agent step after the seed phase at M = 1.\n"
+      "  work = (batch/128)^b x network work; network work = (image_size/84)^2 x (conv_filters/32)^2 from pixels,\n"
+      "  (hidden_dim/1024)^h from states, against the sizes the table was measured at (its [measurement] batch,\n"
+      "  image_size, conv_filters, hidden_dim; these by default); b and h are the table's fitted exponents below\n"
+      "  those sizes (1 and 2 above them or without a fit). step_ms: one agent step after the seed phase at M = 1.\n"
       "A fuller table for this machine: `skipframe bench costs --cache`; the project's: --costs shipped.\n"
       "GiB/run: the replay store when full (measured zstd bytes per frame) plus 1.5 GiB of process.");
   auto args = std::make_shared<PresetsArgs>();

@@ -116,8 +116,11 @@ void run_sweep_command(const SweepArgs& args) {
   };
   set_threads(runs);
   // A Slurm job runs on other machines than this one: its --time comes from the shipped table
-  // (a bound, slurm_script.h) unless --costs names one measured there.
-  const ChosenCostTable chosen = choose_cost_table(args.costs.empty() && args.slurm ? "shipped" : args.costs);
+  // (a bound, slurm_script.h) unless --costs or SKIPFRAME_COST_TABLE names one measured there.
+  const char* table_variable = std::getenv("SKIPFRAME_COST_TABLE");
+  const bool variable_set = table_variable != nullptr && *table_variable != '\0';
+  const ChosenCostTable chosen =
+      choose_cost_table(args.costs.empty() && args.slurm && !variable_set ? "shipped" : args.costs);
   const CostTable& costs = chosen.table;
   const std::vector<PlannedRun> planned = plan_runs(runs, &costs);
   const std::filesystem::path program = current_program();
@@ -263,8 +266,9 @@ void add_sweep_command(CLI::App& app) {
                       "An sbatch option for every task, repeatable: --slurm-opt=--partition=cpu --slurm-opt=--account=me")
       ->allow_extra_args(false);
   command->add_flag("--slurm-no-submit", args->slurm_no_submit, "With --slurm: write the job only");
-  command->add_option("--costs", args->costs, "Cost table for the estimates (default: this machine's, measured "
-                                              "once and cached; `shipped`: the project's, the default with --slurm)");
+  command->add_option("--costs", args->costs, "Cost table for the estimates (default: SKIPFRAME_COST_TABLE, else "
+                                              "this machine's, measured once and cached; `shipped`: the project's, "
+                                              "the default with --slurm)");
   command->callback([args] { run_sweep_command(*args); });
 }
 

@@ -39,7 +39,11 @@ ObsCost read_obs(const Config& config, const std::string& obs, const std::filesy
 }
 
 double ratio_squared(double value, double reference) { return (value / reference) * (value / reference); }
-double ratio_power(double value, double reference, double exponent) { return std::pow(value / reference, exponent); }
+// (value / reference)^exponent below the measured size, where the fitted exponent was measured;
+// the arithmetic's exponent above it.
+double ratio_power(double value, double reference, double fitted, double arithmetic) {
+  return std::pow(value / reference, value < reference ? fitted : arithmetic);
+}
 
 }  // namespace
 
@@ -150,13 +154,13 @@ RunCost estimate_run_cost(const TrainerSettings& s, const Config& config, const 
   RunCost cost;
   const double step_ms = step_ms_for(method, needs, obs, cost.basis);
   const MeasuredSizes& measured = table.sizes;
-  const double batch = s.batch_size / measured.batch;
-  const double batch_work = ratio_power(s.batch_size, measured.batch, obs.batch_exponent);
-  const double work =
-      pixels ? batch_work * ratio_squared(config.get_double("agent.image_size", 84), measured.image_size) *
+  const double batch_work = ratio_power(s.batch_size, measured.batch, obs.batch_exponent, 1.0);
+  // The networks' size alone: acting is a batch of 1 whatever the training batch.
+  const double network_work =
+      pixels ? ratio_squared(config.get_double("agent.image_size", 84), measured.image_size) *
                    ratio_squared(config.get_double("agent.conv_filters", 32), measured.conv_filters)
-             : batch_work * ratio_power(config.get_double("agent.hidden_dim", 1024), measured.hidden_dim,
-                                        obs.hidden_dim_exponent);
+             : ratio_power(config.get_double("agent.hidden_dim", 1024), measured.hidden_dim, obs.hidden_dim_exponent, 2.0);
+  const double work = batch_work * network_work;
 
   const int k = s.action_repeat;
   const int episode = spec.episode_steps;
@@ -180,7 +184,7 @@ RunCost estimate_run_cost(const TrainerSettings& s, const Config& config, const 
   const double evaluations =
       1 + s.env_steps / s.eval_every + (s.env_steps % s.eval_every != 0 ? 1 : 0);
   cost.eval_s = evaluations * s.eval_episodes *
-                (episode * physics_s + steps_per_episode * (render_s + obs.act_ms * work / batch / 1e3));  // acting is a batch of 1
+                (episode * physics_s + steps_per_episode * (render_s + obs.act_ms * network_work / 1e3));
 
   // Memory: the replay store full (or as full as the budget gets it), plus the process.
   ReplayOptions replay = replay_options_for(spec, k);

@@ -6,16 +6,17 @@
 //   seed phase  seed_agent_steps x env(K)
 //   IDM         idm_pretrain_steps x idm_fit_ms x work        (relabelers with an IDM only)
 //   training    train_agent_steps x (env(K) + (step_ms[method] + (M - 1) x extra_ms) x work)
-//   evaluation  evaluations x episodes x (E / control_steps_per_s + ceil(E/K) x (render + act_ms x work / batch))
+//   evaluation  evaluations x episodes x (E / control_steps_per_s + ceil(E/K) x (render + act_ms x network work))
 // with E the episode's env steps, env(K) = K / control_steps_per_s + R x render, R the frames
 // rendered per agent step (pixels: K for methods that learn from skipped frames, which render
 // every frame, 1 for the others; states: 0), render = (render_size / 100)^2 / render_frames_per_s
 // of the run's render quality, and `work` the update's size relative to the measured one:
 //   pixels  (batch / 128)^b x (image_size / 84)^2 x (conv_filters / 32)^2   (the convolutions)
 //   states  (batch / 128)^b x (hidden_dim / 1024)^h                           (the MLPs)
-// with b and h the table's batch_exponent and hidden_dim_exponent per kind (1 and 2 where it has
-// none: the arithmetic's; `bench costs` fits them from a second, smaller measurement, since
-// small matrices run below the arithmetic's rate)
+// with b and h the table's batch_exponent and hidden_dim_exponent per kind below the measured
+// sizes (1 and 2 where it has none, and above them: the arithmetic's; `bench costs` fits them from
+// a second, smaller measurement, since small matrices run below the arithmetic's rate). Acting
+// scales with the networks' part of `work` only (a batch of 1).
 // with 128, 84, 32 and 1024 the sizes the table was measured at (its [measurement] batch,
 // image_size, conv_filters, hidden_dim; these by default). step_ms is a whole agent step after the
 // seed phase at M = 1 (acting and sampling included). Replay insertion (compression) is left out: microseconds per frame against

@@ -375,14 +375,10 @@ RunFilter parse_filter(const std::string& filter) {
 bool run_matches(const Config& config, const RunFilter& filter) {
   if (!config.contains(filter.key)) return false;
   if (setting_equals(config, filter.key, filter.value)) return true;
-  if (filter.key == "run.variant") {  // a grid's runs keep their preset's variant as its first word
-    std::istringstream words(config.get_string("run.variant"));
-    for (std::string word; words >> word;) {
-      if (word == filter.value || std::find(filter.alternatives.begin(), filter.alternatives.end(), word) !=
-                                      filter.alternatives.end()) {
-        return true;
-      }
-    }
+  if (filter.key == "run.variant") {  // a grid's runs: the preset's variant, then " " and the grid's labels
+    const std::string variant = config.get_string("run.variant");
+    const auto begins = [&](const std::string& own) { return variant.rfind(own + " ", 0) == 0; };
+    if (begins(filter.value) || std::any_of(filter.alternatives.begin(), filter.alternatives.end(), begins)) return true;
   }
   return std::any_of(filter.alternatives.begin(), filter.alternatives.end(),
                      [&](const std::string& alternative) { return setting_equals(config, filter.key, alternative); });

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/util/config.h"
+#include "experiments/sweep/cost_model.h"
 #include "program_runner.h"
 
 namespace skipframe {
@@ -54,11 +55,11 @@ TEST(BenchCostsCommand, WritesATableThatEstimatesRuns) {
     }
   }
 
-  // The size exponents fitted from a second, quarter-size measurement of sac, within their bounds.
-  EXPECT_GE(measured.get_double("update.pixels.batch_exponent"), 0.3);
-  EXPECT_LE(measured.get_double("update.pixels.batch_exponent"), 1.5);
-  EXPECT_GE(measured.get_double("update.states.hidden_dim_exponent"), 0.5);
-  EXPECT_LE(measured.get_double("update.states.hidden_dim_exponent"), 2.5);
+  // The size exponents (tests/experiments/cost_measurement_test.cpp tests the fit) are written,
+  // and the table reads back with them.
+  EXPECT_TRUE(measured.contains("update.pixels.batch_exponent"));
+  EXPECT_TRUE(measured.contains("update.states.hidden_dim_exponent"));
+  EXPECT_NO_THROW(load_cost_table(table));
 
   // A preset on that task is estimated from the new table.
   const auto sweep = run_skipframe("sweep --preset pixels-cartpole-b32 --out " + dir + "/runs --dry-run --costs " + table);

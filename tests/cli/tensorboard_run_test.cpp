@@ -193,7 +193,9 @@ TEST_F(TensorBoardRun, ADamagedEventFileIsMovedAsideAndTheRunGoesOn) {
   ASSERT_EQ(resumed.exit_status, 0) << resumed.err;
   EXPECT_NE(resumed.err.find("is corrupt"), std::string::npos) << resumed.err;
   EXPECT_NE(resumed.err.find("goes on in a new file"), std::string::npos) << resumed.err;
-  EXPECT_TRUE(fs::exists(run / "tb.corrupt" / damaged.filename()));
+  std::string moved = damaged.filename().string();
+  moved.replace(moved.find("tfevents"), 8, "damaged");  // TensorBoard reads no file without "tfevents"
+  EXPECT_TRUE(fs::exists(run / "tb.corrupt" / moved)) << moved;
   const std::vector<ReadEvent> events = testing::read_events(event_file(run));  // the new one, whole
   EXPECT_EQ(events[0].file_version.value_or(""), "brain.Event:2");
 }

@@ -175,6 +175,7 @@ TEST(SweepGrid, StringValuesNameRunsBareAndVariantsStillFilter) {
   EXPECT_EQ(filter_runs(runs, {"run.variant=small,large"}).size(), 4u);
   EXPECT_EQ(filter_runs(runs, {"run.variant=small idm_update=joint"}).size(), 1u);
   EXPECT_EQ(filter_runs(runs, {"run.variant=medium"}).size(), 0u);
+  EXPECT_EQ(filter_runs(runs, {"run.variant=sma"}).size(), 0u);  // a variant's name whole, not its beginning
 }
 
 TEST(SweepGrid, ExpandsToTheCrossProductNamedByItsValues) {
