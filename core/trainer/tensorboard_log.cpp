@@ -21,6 +21,14 @@ std::string host_name() {
   return name;
 }
 
+// `path`, or `path`.1, .2, ... the first that does not exist yet: a file is never written over.
+std::filesystem::path first_free_path(const std::filesystem::path& path) {
+  std::error_code error;
+  std::filesystem::path free = path;
+  for (int i = 1; std::filesystem::exists(free, error); ++i) free = path.string() + "." + std::to_string(i);
+  return free;
+}
+
 }  // namespace
 
 TensorBoardLog::TensorBoardLog(const std::filesystem::path& run_dir, const std::string& config_text) {
@@ -42,8 +50,7 @@ TensorBoardLog::TensorBoardLog(const std::filesystem::path& run_dir, const std::
       // train.csv keep every value.
       std::string name = file_name;
       if (const auto at = name.find("tfevents"); at != std::string::npos) name.replace(at, 8, "damaged");
-      std::filesystem::path aside = run_dir / "tb.corrupt" / name;
-      for (int i = 1; std::filesystem::exists(aside, error); ++i) aside = run_dir / "tb.corrupt" / (name + "." + std::to_string(i));
+      const std::filesystem::path aside = first_free_path(run_dir / "tb.corrupt" / name);
       std::filesystem::create_directories(aside.parent_path(), error);
       if (!error) std::filesystem::rename(file, aside, error);
       if (error) {
@@ -74,11 +81,8 @@ void TensorBoardLog::begin(const std::filesystem::path& run_dir, const std::stri
   if (error) usage_error("cannot create {}: {}", folder.string(), error.message());
   sync_directory(run_dir);
   const double now = tensorboard_wall_time();
-  std::filesystem::path file = folder / tensorboard_event_file_name(now, host_name());
   // Two files begun in one second (a resume right after a lost tb/): keep both.
-  for (int i = 1; std::filesystem::exists(file); ++i) {
-    file = folder / (tensorboard_event_file_name(now, host_name()) + "." + std::to_string(i));
-  }
+  const std::filesystem::path file = first_free_path(folder / tensorboard_event_file_name(now, host_name()));
   writer_ = std::make_unique<TensorBoardEventWriter>(file);
   writer_->write_text(0, now, "config", "```toml\n" + config_text + "```");
 }

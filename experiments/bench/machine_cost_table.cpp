@@ -110,9 +110,10 @@ std::filesystem::path cache_cost_table(const CostTable& table, const std::string
 }
 
 ChosenCostTable choose_cost_table(const std::string& costs_option, const CostTableMeasurer& measure,
-                                  const std::function<void(const std::string&)>& note_to_user) {
+                                  const std::function<void(const std::string&)>& note_to_user,
+                                  CostTableFallback fallback) {
   const auto note = note_to_user ? note_to_user : default_note;
-  const std::filesystem::path shipped = std::filesystem::path(SKIPFRAME_SOURCE_DIR) / "experiments" / "costs.toml";
+  const std::filesystem::path shipped = shipped_cost_table_path();
   const auto given = [](const std::filesystem::path& file, const std::string& how) {
     ChosenCostTable chosen{load_cost_table(file), ""};
     chosen.source = fmt::format("{} ({}; measured on {}, {})", file.string(), how, chosen.table.machine, chosen.table.date);
@@ -123,6 +124,7 @@ ChosenCostTable choose_cost_table(const std::string& costs_option, const CostTab
   if (const char* file = std::getenv("SKIPFRAME_COST_TABLE"); file != nullptr && *file != '\0') {
     return given(file, "SKIPFRAME_COST_TABLE");
   }
+  if (fallback == CostTableFallback::Shipped) return given(shipped, "the project's table: the runs do not run here");
 
   const CostTable base = load_cost_table(shipped);
   const auto directory = cost_cache_directory();

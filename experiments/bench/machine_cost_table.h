@@ -44,9 +44,13 @@ std::string file_age_text(const std::filesystem::path& file);
 
 // `measure` measures a table from the shipped one (measure_cost_table with the quick options, by
 // default); tests pass their own. `note` gets the lines for the user (stderr, by default).
+// `fallback` Shipped puts the shipped table in place of steps 3 and 4, for runs that run on other
+// machines (`sweep --slurm`).
 using CostTableMeasurer = std::function<CostTable(const CostTable& shipped)>;
+enum class CostTableFallback { ThisMachine, Shipped };
 ChosenCostTable choose_cost_table(const std::string& costs_option, const CostTableMeasurer& measure = nullptr,
-                                  const std::function<void(const std::string&)>& note = nullptr);
+                                  const std::function<void(const std::string&)>& note = nullptr,
+                                  CostTableFallback fallback = CostTableFallback::ThisMachine);
 
 // The cache folder, created: UsageError naming --cache when there is none or it cannot be made
 // (`bench costs --cache` asks before it measures).

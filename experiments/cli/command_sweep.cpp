@@ -117,10 +117,8 @@ void run_sweep_command(const SweepArgs& args) {
   set_threads(runs);
   // A Slurm job runs on other machines than this one: its --time comes from the shipped table
   // (a bound, slurm_script.h) unless --costs or SKIPFRAME_COST_TABLE names one measured there.
-  const char* table_variable = std::getenv("SKIPFRAME_COST_TABLE");
-  const bool variable_set = table_variable != nullptr && *table_variable != '\0';
-  const ChosenCostTable chosen =
-      choose_cost_table(args.costs.empty() && args.slurm && !variable_set ? "shipped" : args.costs);
+  const ChosenCostTable chosen = choose_cost_table(
+      args.costs, nullptr, nullptr, args.slurm ? CostTableFallback::Shipped : CostTableFallback::ThisMachine);
   const CostTable& costs = chosen.table;
   const std::vector<PlannedRun> planned = plan_runs(runs, &costs);
   const std::filesystem::path program = current_program();

@@ -47,10 +47,13 @@ double ratio_power(double value, double reference, double fitted, double arithme
 
 }  // namespace
 
+std::filesystem::path shipped_cost_table_path() {
+  return std::filesystem::path(SKIPFRAME_SOURCE_DIR) / "experiments" / "costs.toml";
+}
+
 std::filesystem::path default_cost_table_path() {
   const char* override_file = std::getenv("SKIPFRAME_COST_TABLE");
-  return override_file != nullptr ? std::filesystem::path(override_file)
-                                   : std::filesystem::path(SKIPFRAME_SOURCE_DIR) / "experiments" / "costs.toml";
+  return override_file != nullptr ? std::filesystem::path(override_file) : shipped_cost_table_path();
 }
 
 CostTable load_cost_table(const std::filesystem::path& file) {

@@ -65,7 +65,9 @@ struct CostTable {
   ObsCost pixels, states;
 };
 
-// experiments/costs.toml (SKIPFRAME_COST_TABLE overrides it).
+// experiments/costs.toml: the project's table, one machine's.
+std::filesystem::path shipped_cost_table_path();
+// The shipped table, or the file SKIPFRAME_COST_TABLE names.
 std::filesystem::path default_cost_table_path();
 // UsageError naming the file and key when a value is missing or not a positive number.
 CostTable load_cost_table(const std::filesystem::path& file);

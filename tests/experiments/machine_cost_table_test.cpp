@@ -145,12 +145,18 @@ TEST(MachineCostTable, AGivenTableWinsAndNothingIsMeasured) {
     EXPECT_NE(shipped.source.find("--costs shipped"), std::string::npos) << shipped.source;
     const ChosenCostTable given = choose_cost_table(kShipped.string(), measurer.function());
     EXPECT_NE(given.source.find("(--costs;"), std::string::npos) << given.source;
+    // Runs that run elsewhere (sweep --slurm): the shipped table in place of this machine's.
+    const ChosenCostTable elsewhere = choose_cost_table("", measurer.function(), nullptr, CostTableFallback::Shipped);
+    EXPECT_EQ(elsewhere.table.file, kShipped);
+    EXPECT_NE(elsewhere.source.find("do not run here"), std::string::npos) << elsewhere.source;
   }
   {
     ScopedEnv table("SKIPFRAME_COST_TABLE", kShipped.c_str());
     const ChosenCostTable from_env = choose_cost_table("", measurer.function());
     EXPECT_EQ(from_env.table.file, kShipped);
     EXPECT_NE(from_env.source.find("SKIPFRAME_COST_TABLE"), std::string::npos) << from_env.source;
+    const ChosenCostTable env_elsewhere = choose_cost_table("", measurer.function(), nullptr, CostTableFallback::Shipped);
+    EXPECT_NE(env_elsewhere.source.find("SKIPFRAME_COST_TABLE"), std::string::npos) << "the variable comes first";
   }
   EXPECT_EQ(measurer.calls, 0);
   EXPECT_THROW(choose_cost_table((cache / "none.toml").string(), measurer.function()), UsageError);
