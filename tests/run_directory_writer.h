@@ -21,6 +21,7 @@ struct FakeRun {
   std::string variant;  // empty: no run.variant key at all
   std::vector<std::pair<std::int64_t, double>> evaluations;  // (env_step, episode_return_mean)
   std::int64_t finished_env_steps = -1;  // >= 0 writes summary.json
+  std::string extra_toml;  // appended to config.toml as it stands ("[agent]\ncritic_lr = 1e-4\n")
 };
 
 inline void write_fake_run(const std::filesystem::path& dir, const FakeRun& run) {
@@ -30,7 +31,7 @@ inline void write_fake_run(const std::filesystem::path& dir, const FakeRun& run)
          << fmt::format("task = \"{}\"\nmethod = \"{}\"\nobs = \"{}\"\nseed = {}\n", run.task, run.method, run.obs,
                         run.seed);
   if (!run.variant.empty()) config << fmt::format("variant = \"{}\"\n", run.variant);
-  config << fmt::format("\n[env]\naction_repeat = {}\n", run.action_repeat);
+  config << fmt::format("\n[env]\naction_repeat = {}\n", run.action_repeat) << run.extra_toml;
   std::ofstream eval(dir / "eval.csv");
   eval << "env_step,episode_return_mean,episode_return_std,episode_return_min,episode_return_max,wall_s,updates\n";
   for (const auto& [step, value] : run.evaluations) {

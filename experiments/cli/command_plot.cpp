@@ -1,5 +1,5 @@
 // `skipframe plot DIR... --out FILE.png|.svg|.pdf [--reference CSV ...] [--title T] [--max-env-steps N]
-// [--keep-script] [--preset P]`: learning curves of the runs under DIR..., one panel per task, mean ±
+// [--keep-script] [--preset P] [--by KEY ...]`: learning curves of the runs under DIR..., one panel per task, mean ±
 // 1 std over seeds (the legend gives each curve's seeds), with peers' published curves overlaid.
 // With --preset, the preset's figure: only the runs of that preset (task, method and variant), one
 // line per method and variant (fig7-9's variants get their own lines), titled with its description,
@@ -33,6 +33,7 @@ struct PlotArgs {
   bool keep_script = false;
   std::string preset;
   std::string probe;  // empty: returns; state_error | pixel_error: the probe's trend
+  std::vector<std::string> by;  // settings that separate runs into curves
 };
 
 // The runs of `preset`'s grid: a sweep folder may also hold runs of other presets or by hand.
@@ -67,7 +68,7 @@ void run_plot(const PlotArgs& args) {
     options.max_env_steps = parse_env_step(args.max_env_steps, "--max-env-steps");
     if (options.max_env_steps == 0) usage_error("--max-env-steps 0: the x axis must end after step 0");
   }
-  std::vector<CurveGroup> runs = group_runs(loaded);
+  std::vector<CurveGroup> runs = group_runs(loaded, args.by);
   std::vector<std::filesystem::path> reference_files = reference_paths(args.references);
   // A preset's pixel figure is drawn against the peers' curves the repository ships (DrQ-v2's).
   const bool pixel_runs = std::any_of(loaded.begin(), loaded.end(), [](const RunResult& r) { return r.obs == "pixels"; });
@@ -121,6 +122,7 @@ void add_plot_command(CLI::App& app) {
   command->add_option("--reference", args->references,
                       "Peer score CSV (drq or DrQ-v2 layout) to overlay on the panels of its tasks; repeatable, or comma-separated")
       ->allow_extra_args(false);
+  command->add_option("--by", args->by, kSeparateByHelp)->allow_extra_args(false);
   command->add_option("--title", args->title, "Figure title");
   command->add_option("--max-env-steps", args->max_env_steps,
                       "End of the x axis in env steps (e.g. 500000 or 500k); default: the runs' last evaluation");

@@ -1,11 +1,12 @@
 // `skipframe report DIR... [--at 100000,500000] [--markdown] [--reference CSV ...]
-// [--cost|--probe|--improvement|--iqm]`: a table of eval return at given env steps (by default the
+// [--by KEY ...] [--cost|--probe|--improvement|--iqm]`: a table of eval return at given env steps (by default the
 // runs' last evaluation step and a few earlier ones), mean ± std over seeds, one row per task and
 // method; with --cost, the runs' wall time per 1e5 training iterations instead (Table 1,
 // cost_report.h), leaving out the runs too short to measure; with --probe, the pseudo-action
 // probe's errors at those steps (probe_report.h); with --improvement, how often a run of one method
 // beats a run of another (improvement_report.h); with --iqm, each method's interquartile mean of
-// normalised returns across tasks (iqm_report.h).
+// normalised returns across tasks (iqm_report.h). --by separates the runs of a method by a setting's
+// value (run_results.h, group_runs).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -28,6 +29,7 @@ struct ReportArgs {
   bool at_given = false;  // without --at: default_report_steps
   bool markdown = false;
   std::vector<std::string> references;
+  std::vector<std::string> by;  // settings that separate runs into groups
   bool cost = false;
   bool probe = false;
   bool improvement = false;
@@ -46,7 +48,7 @@ void run_report(const ReportArgs& args) {
   // A malformed --at is refused before any run is read.
   std::vector<std::int64_t> steps;
   if (args.at_given) steps = parse_env_step_list(args.at, "--at");
-  const std::vector<CurveGroup> runs = group_runs(load_runs({args.paths.begin(), args.paths.end()}));
+  const std::vector<CurveGroup> runs = group_runs(load_runs({args.paths.begin(), args.paths.end()}), args.by);
   if (!args.at_given) steps = default_report_steps(runs);
   if (args.probe) {
     fmt::print("{}", probe_report_table(runs, steps, args.markdown));
@@ -78,6 +80,7 @@ void add_report_command(CLI::App& app) {
   command->add_option("--reference", args->references,
                       "Peer score CSV (drq or DrQ-v2 layout) whose rows join the table for its tasks; repeatable, or comma-separated")
       ->allow_extra_args(false);
+  command->add_option("--by", args->by, kSeparateByHelp)->allow_extra_args(false);
   command->add_flag("--cost", args->cost,
                     "Print the runs' wall time per 1e5 training iterations (the table1 preset's table) instead; runs "
                     "too short to measure are named on stderr and left out");

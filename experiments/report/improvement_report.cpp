@@ -13,17 +13,22 @@
 namespace skipframe {
 namespace {
 
-// A row: methods X and Y under the same observation kind and variant.
+// A row: methods X and Y (each with its report --by setting) under the same observation kind and variant.
 struct PairKey {
-  std::string x, y, obs, variant;
+  std::string x, x_setting, y, y_setting, obs, variant;
   bool operator<(const PairKey& other) const {
-    return std::make_tuple(method_order(x), x, method_order(y), y, obs, variant) <
-           std::make_tuple(method_order(other.x), other.x, method_order(other.y), other.y, other.obs, other.variant);
+    return std::make_tuple(method_order(x), x, x_setting, method_order(y), y, y_setting, obs, variant) <
+           std::make_tuple(method_order(other.x), other.x, other.x_setting, method_order(other.y), other.y,
+                           other.y_setting, other.obs, other.variant);
   }
 };
 
+std::string with_setting(const std::string& method, const std::string& setting) {
+  return setting.empty() ? method : method + " (" + setting + ")";
+}
+
 std::string pair_label(const PairKey& pair, bool several_obs) {
-  std::string label = pair.x + " > " + pair.y;
+  std::string label = with_setting(pair.x, pair.x_setting) + " > " + with_setting(pair.y, pair.y_setting);
   if (!pair.variant.empty()) label += " (" + pair.variant + ")";
   if (several_obs && !variant_names_obs(pair.variant, pair.obs)) label += " [" + pair.obs + "]";
   return label;
@@ -36,7 +41,7 @@ std::string single_seed_text(const std::vector<std::string>& tasks) {
 
 bool same_setting(const CurveGroup& a, const CurveGroup& b) {
   return a.task == b.task && a.obs == b.obs && a.variant == b.variant && a.action_repeat == b.action_repeat &&
-         a.method != b.method;
+         (a.method != b.method || a.setting != b.setting);
 }
 
 }  // namespace
@@ -56,12 +61,13 @@ std::string improvement_table(const std::vector<CurveGroup>& runs, const std::ve
   for (const CurveGroup& x : runs) {
     for (const CurveGroup& y : runs) {
       // The later method in the listing order first; methods outside the registries (a swapped
-      // part's "name[part=X]") follow, by name.
-      const auto later = [](const std::string& a, const std::string& b) {
-        return std::make_pair(method_order(a), a) > std::make_pair(method_order(b), b);
+      // part's "name[part=X]") follow, by name; one method's --by settings, the later one first.
+      const auto later = [](const CurveGroup& a, const CurveGroup& b) {
+        return std::make_tuple(method_order(a.method), a.method, a.setting) >
+               std::make_tuple(method_order(b.method), b.method, b.setting);
       };
-      if (x.reference || y.reference || !same_setting(x, y) || !later(x.method, y.method)) continue;
-      pairs[PairKey{x.method, y.method, x.obs, x.variant}][x.task] = {&x, &y};
+      if (x.reference || y.reference || !same_setting(x, y) || !later(x, y)) continue;
+      pairs[PairKey{x.method, x.setting, y.method, y.setting, x.obs, x.variant}][x.task] = {&x, &y};
     }
   }
 

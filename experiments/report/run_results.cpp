@@ -18,6 +18,7 @@
 #include "core/util/config.h"
 #include "core/util/csv_table.h"
 #include "core/util/errors.h"
+#include "core/util/nearest_name.h"
 
 namespace skipframe {
 namespace {
@@ -252,6 +253,7 @@ RunResult load_run(const fs::path& directory) {
     run.action_repeat = static_cast<int>(config.get_int("env.action_repeat"));
     run.variant = config.get_string("run.variant", std::string());
     run.method = method_label(run.method, config);
+    for (const std::string& key : config.keys()) run.settings[key] = config.value_argument(key);
   } catch (const UsageError& e) {
     const std::string message = e.what();
     // Parse errors already start with the file name; getter errors do not.
@@ -282,16 +284,100 @@ std::vector<RunResult> load_runs(const std::vector<fs::path>& paths) {
 }
 
 
-std::vector<CurveGroup> group_runs(const std::vector<RunResult>& runs) {
-  using Key = std::tuple<std::string, std::string, std::string, std::string, int>;
+namespace {
+
+// report --by's keys must name a setting some run recorded: a typo would otherwise split nothing.
+void check_by_keys(const std::vector<RunResult>& runs, const std::vector<std::string>& by_keys) {
+  for (const std::string& key : by_keys) {
+    const bool recorded = std::any_of(runs.begin(), runs.end(), [&key](const RunResult& run) { return run.settings.count(key) != 0; });
+    if (recorded) continue;
+    std::set<std::string> known;
+    for (const RunResult& run : runs) {
+      for (const auto& entry : run.settings) known.insert(entry.first);
+    }
+    usage_error("--by {}: no run's config.toml has this key{}", key, did_you_mean(key, {known.begin(), known.end()}));
+  }
+}
+
+// The label part of the --by keys: each key's last part ("critic_lr=0.0001"), or the whole key when
+// two keys share their last part.
+std::string setting_text(const RunResult& run, const std::vector<std::string>& by_keys) {
+  std::vector<std::string> parts;
+  for (const std::string& key : by_keys) {
+    const std::string last = key.substr(key.rfind('.') + 1);
+    const bool shared = std::count_if(by_keys.begin(), by_keys.end(), [&last](const std::string& other) {
+                          return other.substr(other.rfind('.') + 1) == last;
+                        }) > 1;
+    const auto value = run.settings.find(key);
+    parts.push_back(fmt::format("{}={}", shared ? key : last, value == run.settings.end() ? "unset" : value->second));
+  }
+  return fmt::format("{}", fmt::join(parts, ", "));
+}
+
+// Settings that change what a run learns. Storage choices (compression, keeping physics states,
+// storing skipped frames for probes) and bookkeeping (run.*: seed, threads, checkpoints, probes)
+// do not; method.* names the method's parts, which the label already shows.
+bool changes_learning(const std::string& key) {
+  for (const char* ignored : {"buffer.compression", "buffer.physics", "buffer.skipped_frames"}) {
+    if (key == ignored) return false;
+  }
+  for (const char* section : {"agent.", "env.", "train.", "buffer."}) {
+    if (key.rfind(section, 0) == 0) return true;
+  }
+  return false;
+}
+
+// One warning per method label and set of differing keys, naming the tasks: runs pooled as seeds
+// of one method must differ in the seed only, or the mean over them mixes two experiments.
+template <typename Key>
+void warn_of_pooled_settings(const std::map<Key, CurveGroup>& groups,
+                             const std::map<Key, std::vector<const RunResult*>>& members) {
+  std::map<std::pair<std::string, std::string>, std::vector<std::string>> tasks_of;  // (method, differences) -> tasks
+  for (const auto& [key, runs] : members) {
+    if (runs.size() < 2) continue;
+    std::map<std::string, std::set<std::string>> values_of;
+    for (const RunResult* run : runs) {
+      for (const auto& [setting, value] : run->settings) {
+        if (changes_learning(setting)) values_of[setting].insert(value);
+      }
+    }
+    std::vector<std::string> differing, keys;
+    // A key only some runs recorded comes from binaries older than the setting: only the values
+    // recorded are compared.
+    for (const auto& [setting, values] : values_of) {
+      if (values.size() < 2) continue;
+      differing.push_back(fmt::format("{} ({})", setting, fmt::join(values, ", ")));
+      keys.push_back(setting);
+    }
+    if (differing.empty()) continue;
+    const CurveGroup& group = groups.at(key);
+    const std::string method = group.method + (group.variant.empty() ? "" : " (" + group.variant + ")");
+    tasks_of[{method, fmt::format("{}; `--by {}` separates them", fmt::join(differing, "; "), keys.front())}]
+        .push_back(group.task);
+  }
+  for (const auto& [what, tasks] : tasks_of) {
+    spdlog::warn("{} on {} pools runs that differ in {}", what.first, fmt::join(tasks, ", "), what.second);
+  }
+}
+
+}  // namespace
+
+std::vector<CurveGroup> group_runs(const std::vector<RunResult>& runs, const std::vector<std::string>& by_keys) {
+  check_by_keys(runs, by_keys);
+  using Key = std::tuple<std::string, std::string, std::string, std::string, std::string, int>;
   std::map<Key, CurveGroup> groups;
+  std::map<Key, std::vector<const RunResult*>> members;
   std::set<std::string> observation_kinds;
   for (const RunResult& run : runs) {
     observation_kinds.insert(run.obs);
-    CurveGroup& group = groups[Key{run.task, run.method, run.variant, run.obs, run.action_repeat}];
+    const std::string setting = setting_text(run, by_keys);
+    const Key key{run.task, run.method, run.variant, setting, run.obs, run.action_repeat};
+    members[key].push_back(&run);
+    CurveGroup& group = groups[key];
     group.task = run.task;
     group.method = run.method;
     group.variant = run.variant;
+    group.setting = setting;
     group.obs = run.obs;
     group.action_repeat = run.action_repeat;
     SeedCurve seed;
@@ -303,12 +389,16 @@ std::vector<CurveGroup> group_runs(const std::vector<RunResult>& runs) {
     group.seeds.push_back(std::move(seed));
   }
 
+  warn_of_pooled_settings(groups, members);
   std::vector<CurveGroup> ordered;
   for (auto& entry : groups) ordered.push_back(std::move(entry.second));
   const bool mixed_obs = observation_kinds.size() > 1;
   for (CurveGroup& group : ordered) {
     group.label = group.method;
-    if (!group.variant.empty()) group.label += " (" + group.variant + ")";
+    std::vector<std::string> qualifiers;
+    if (!group.variant.empty()) qualifiers.push_back(group.variant);
+    if (!group.setting.empty()) qualifiers.push_back(group.setting);
+    if (!qualifiers.empty()) group.label += fmt::format(" ({})", fmt::join(qualifiers, ", "));
     // A variant named after its observation kind (the demo's "states" and "pixels") already says it.
     if (mixed_obs && !variant_names_obs(group.variant, group.obs)) group.label += " [" + group.obs + "]";
   }
@@ -341,6 +431,7 @@ std::vector<CurveGroup> group_runs(const std::vector<RunResult>& runs) {
     if (method_order(a.method) != method_order(b.method)) return method_order(a.method) < method_order(b.method);
     if (a.method != b.method) return a.method < b.method;
     if (a.variant != b.variant) return natural_less(a.variant, b.variant);
+    if (a.setting != b.setting) return a.setting < b.setting;
     if (a.obs != b.obs) return a.obs < b.obs;
     return a.action_repeat < b.action_repeat;
   });

@@ -13,6 +13,7 @@
 // covered S (a run still training) is left out, and `count` < `total` shows it.
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,6 +45,7 @@ struct CurveGroup {
   std::string task;     // our spelling: cartpole-swingup, ball_in_cup-catch, ...
   std::string method;   // sac_idm, ... or a peer's agent name (DrQ-v2)
   std::string variant;  // sweep label ("K=4"), empty when none
+  std::string setting;  // the values of report --by's keys ("critic_lr=0.0001"), empty without --by
   std::string obs;      // pixels | states
   int action_repeat = 0;  // 0 when unknown (peers' CSVs)
   bool reference = false;  // a peer's curve rather than one of our runs
@@ -60,6 +62,7 @@ struct RunResult {
   std::string obs;
   std::int64_t seed = 0;
   int action_repeat = 0;
+  std::map<std::string, std::string> settings;  // config.toml's every key, as Config::value_argument
   std::vector<EvalPoint> evaluations;        // sorted by env_step; empty before the first evaluation
   std::optional<std::int64_t> finished_env_steps;  // summary.json's env_steps, when the run has finished
 };
@@ -106,8 +109,20 @@ std::vector<RunResult> load_runs(const std::vector<std::filesystem::path>& paths
 // Groups runs into seed sets and gives each group its label: the method, then "(variant)", then
 // "[obs]" when the runs mix pixels and states (unless the variant names it: "sac (states)"), then
 // "K=<action repeat>" when groups that differ only in action repeat would otherwise share a label.
-// Ordered by task, then method (see task_order and method_order), then variant.
-std::vector<CurveGroup> group_runs(const std::vector<RunResult>& runs);
+// Ordered by task, then method (see task_order and method_order), then variant, then setting.
+//
+// `by_keys` (report --by agent.critic_lr) also separates runs by those settings' values, which the
+// label then names: "sac (critic_lr=0.0001)"; a run whose config.toml lacks the key (a binary older
+// than it) has the value "unset". UsageError when no run has a key, with the nearest key named.
+// Runs pooled in one group that differ in a setting that changes what is learned (agent.*, env.*,
+// train.*, the buffers' capacities) get one warning naming the keys, values and the --by to use.
+std::vector<CurveGroup> group_runs(const std::vector<RunResult>& runs, const std::vector<std::string>& by_keys = {});
+
+// The help of `report --by` and `plot --by`, which hand their keys to group_runs.
+inline constexpr const char* kSeparateByHelp =
+    "Also tell runs apart by this setting of their config.toml, repeatable (--by agent.critic_lr: \"sac "
+    "(critic_lr=0.0001)\" and \"sac (critic_lr=0.001)\"); runs pooled as seeds of one method that differ in a "
+    "setting get a warning naming it";
 
 // True when one of the variant's words (runs of letters and digits, any case) is `obs`.
 bool variant_names_obs(const std::string& variant, const std::string& obs);

@@ -332,6 +332,83 @@ TEST(ReportCommand, ImprovementPrintsNoIntervalFromOneSeed) {
   EXPECT_NE(result.out.find("a single seed has none"), std::string::npos) << result.out;
 }
 
+// cartpole-swingup at 100k: sac at critic_lr 1e-3 (300, 500) and at 1e-4 (600, 800), sac_idm at
+// 1e-3 (400, 700), and a sac seed from a binary that did not record the key (900).
+fs::path write_learning_rate_sweep(const std::string& name) {
+  const fs::path dir = testing::fresh_temp_dir(name);
+  const auto at = [](const std::string& method, std::int64_t seed, double value, const std::string& critic_lr) {
+    FakeRun run = make_run("cartpole-swingup", method, seed, {{0, 0}, {100000, value}});
+    if (!critic_lr.empty()) run.extra_toml = "\n[agent]\ncritic_lr = " + critic_lr + "\nactor_lr = 0.001\n";
+    return run;
+  };
+  write_fake_run(dir / "states-100k" / "sac1", at("sac", 1, 300, "0.001"));
+  write_fake_run(dir / "states-100k" / "sac2", at("sac", 2, 500, "1e-3"));
+  write_fake_run(dir / "states-100k" / "idm1", at("sac_idm", 1, 400, "0.001"));
+  write_fake_run(dir / "states-100k" / "idm2", at("sac_idm", 2, 700, "0.001"));
+  write_fake_run(dir / "paper-lr" / "sac1", at("sac", 1, 600, "1e-4"));
+  write_fake_run(dir / "paper-lr" / "sac2", at("sac", 2, 800, "0.0001"));
+  return dir;
+}
+
+TEST(ReportCommand, RunsPooledAsSeedsThatDifferInASettingAreNamedAndSeparatedByIt) {
+  const fs::path dir = write_learning_rate_sweep("report_by");
+  // Pooled, the four sac runs are one row of 4 seeds, and stderr says which setting they differ in.
+  const auto pooled = run_skipframe("report " + dir.string() + " --at 100k");
+  ASSERT_EQ(pooled.exit_status, 0) << pooled.err;
+  EXPECT_NE(pooled.out.find("550.0 ± 180.3 (4)"), std::string::npos) << pooled.out;
+  EXPECT_EQ(pooled.err.find("sac_idm"), std::string::npos) << pooled.err << "sac_idm's runs agree: no line for them";
+  EXPECT_NE(pooled.err.find("seed 1 appears twice"), std::string::npos) << pooled.err;
+  EXPECT_NE(pooled.err.find("sac on cartpole-swingup pools runs that differ in agent.critic_lr (0.0001, 0.001); "
+                            "`--by agent.critic_lr` separates them"),
+            std::string::npos)
+      << pooled.err << "1e-3 and 0.001 are one value; actor_lr agrees";
+
+  const auto by = run_skipframe("report " + dir.string() + " --at 100k --by agent.critic_lr");
+  ASSERT_EQ(by.exit_status, 0) << by.err;
+  EXPECT_EQ(by.err, "") << "separated, no group mixes two values";
+  EXPECT_TRUE(std::regex_search(by.out, std::regex(R"(sac \(critic_lr=0\.0001\)\s+pixels\s+700\.0 ± 100\.0 \(2\))"))) << by.out;
+  EXPECT_TRUE(std::regex_search(by.out, std::regex(R"(sac \(critic_lr=0\.001\)\s+pixels\s+400\.0 ± 100\.0 \(2\))"))) << by.out;
+
+  // A run whose config.toml lacks the key is its own group, "unset", and does not make a warning.
+  write_fake_run(dir / "old" / "sac3", make_run("cartpole-swingup", "sac", 3, {{0, 0}, {100000, 900}}));
+  const auto unset = run_skipframe("report " + dir.string() + " --at 100k --by agent.critic_lr");
+  ASSERT_EQ(unset.exit_status, 0) << unset.err;
+  EXPECT_TRUE(std::regex_search(unset.out, std::regex(R"(sac \(critic_lr=unset\)\s+pixels\s+900\.0 ± 0\.0 \(1\))"))) << unset.out;
+  EXPECT_EQ(unset.err, "");
+  fs::remove_all(dir / "old");
+
+  // The probability of improvement across the settings, the same method's included.
+  const auto improvement = run_skipframe("report " + dir.string() + " --at 100k --by agent.critic_lr --improvement");
+  ASSERT_EQ(improvement.exit_status, 0) << improvement.err;
+  // sac at 1e-3 (300, 500) never beats sac at 1e-4 (600, 800).
+  EXPECT_TRUE(std::regex_search(improvement.out, std::regex(R"(\nsac \(critic_lr=0\.001\) > sac \(critic_lr=0\.0001\)\s+0\.00 \(n=2x2\))")))
+      << improvement.out;
+  // sac_idm (400, 700) against sac at 1e-4: 1 of 4 pairs; against sac at 1e-3: 3 of 4.
+  EXPECT_TRUE(std::regex_search(improvement.out, std::regex(R"(\nsac_idm \(critic_lr=0\.001\) > sac \(critic_lr=0\.0001\)\s+0\.25 \(n=2x2\))")))
+      << improvement.out;
+  EXPECT_TRUE(std::regex_search(improvement.out, std::regex(R"(\nsac_idm \(critic_lr=0\.001\) > sac \(critic_lr=0\.001\)\s+0\.75 \(n=2x2\))")))
+      << improvement.out;
+  EXPECT_EQ(improvement.out.find("sac (critic_lr=0.0001) > sac (critic_lr=0.001)"), std::string::npos) << improvement.out;
+
+  // The IQM's rows are the separated groups.
+  const auto iqm = run_skipframe("report " + dir.string() + " --at 100k --by agent.critic_lr --iqm");
+  ASSERT_EQ(iqm.exit_status, 0) << iqm.err;
+  EXPECT_TRUE(std::regex_search(iqm.out, std::regex(R"(\nsac \(critic_lr=0\.0001\)\s+1\s+2\s+0\.700 )"))) << iqm.out;
+
+  // A key no run recorded: one line naming it and the nearest key, exit 2.
+  const auto typo = run_skipframe("report " + dir.string() + " --by agent.critc_lr");
+  EXPECT_EQ(typo.exit_status, 2) << typo.out;
+  EXPECT_EQ(count_lines(typo.err), 1) << typo.err;
+  EXPECT_NE(typo.err.find("--by agent.critc_lr: no run's config.toml has this key (did you mean 'agent.critic_lr'?)"),
+            std::string::npos)
+      << typo.err;
+
+  // plot draws the separated groups as their own curves.
+  const auto plot = run_skipframe("plot " + dir.string() + " --by agent.critic_lr --out " + (dir / "lr.png").string());
+  ASSERT_EQ(plot.exit_status, 0) << plot.err;
+  EXPECT_NE(plot.out.find("(6 runs in 3 curves, 1 panel)"), std::string::npos) << plot.out;
+}
+
 TEST(ReportCommand, IqmOfNormalisedReturnsAcrossTasks) {
   const std::string dir = write_sweep("report_iqm");
   const auto result = run_skipframe("report " + dir + " --at 100k --iqm");
