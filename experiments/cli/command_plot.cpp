@@ -4,7 +4,8 @@
 // With --preset, the preset's figure: only the runs of that preset (task, method and variant), one
 // line per method and variant (fig7-9's variants get their own lines), titled with its description,
 // by default into DIR/<preset>.png.
-// With --probe state_error|pixel_error, the pseudo-action probe's trend instead (probe_report.h).
+// With --probe state_error|position_error|velocity_error|reward_error|pixel_error, the pseudo-action
+// probe's trend instead, D2's candidates and the d1 view's (probe_report.h).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -32,7 +33,7 @@ struct PlotArgs {
   std::string max_env_steps;
   bool keep_script = false;
   std::string preset;
-  std::string probe;  // empty: returns; state_error | pixel_error: the probe's trend
+  std::string probe;  // empty: returns; one of probe_error_kinds(): the probe's trend
   std::vector<std::string> by;  // settings that separate runs into curves
 };
 
@@ -53,6 +54,7 @@ std::vector<RunResult> runs_of_preset(const std::vector<RunResult>& runs, const 
 
 void run_plot(const PlotArgs& args) {
   LearningCurvePlotOptions options;
+  if (!args.probe.empty()) check_probe_error_kind(args.probe, "--probe");
   std::vector<RunResult> loaded = load_runs({args.paths.begin(), args.paths.end()});
   options.out = args.out;
   options.title = args.title;
@@ -83,9 +85,12 @@ void run_plot(const PlotArgs& args) {
     }
     references.clear();
     // The log axis shows in its tick labels (0.001, 0.01, ...).
-    options.y_label = args.probe == "state_error" ? "probe state error" : "probe pixel error";
-    // The candidates' errors span decades (the average's ~1e-3 to a random action's ~0.2).
-    options.log_y = true;
+    std::string words = args.probe;
+    std::replace(words.begin(), words.end(), '_', ' ');
+    options.y_label = "probe " + words;
+    // The candidates' errors span decades (the average's ~1e-3 to a random action's ~0.2); a reward
+    // error is 0 where a sparse reward is missed by no candidate, which a log axis cannot show.
+    options.log_y = args.probe != "reward_error";
   }
   const LearningCurvePlotSummary drawn = plot_learning_curves(runs, references, options);
   const auto panels = [](int count) { return fmt::format("{} panel{}", count, count == 1 ? "" : "s"); };
@@ -114,8 +119,8 @@ void add_plot_command(CLI::App& app) {
                       "Output file, .png, .svg or .pdf (required unless --preset)");
   command->add_option("--probe", args->probe,
                       "Draw the pseudo-action probe's errors logged in train.csv instead of returns: one panel per "
-                      "task and method, one line per candidate")
-      ->check(CLI::IsMember({"state_error", "pixel_error"}));
+                      "task and method, one line per candidate (and per candidate of the d1 view: \"idm (D1)\"); "
+                      "state_error, position_error, velocity_error, reward_error or pixel_error");
   command->add_option("--preset", args->preset,
                       "Draw this preset's figure: its runs only, titled with its description (default --out DIR/<preset>.png)");
   // One file per --reference (repeatable, or comma-separated) so that it never swallows the run paths.

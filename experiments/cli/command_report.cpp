@@ -3,7 +3,7 @@
 // runs' last evaluation step and a few earlier ones), mean ± std over seeds, one row per task and
 // method; with --cost, the runs' wall time per 1e5 training iterations instead (Table 1,
 // cost_report.h), leaving out the runs too short to measure; with --probe, the pseudo-action
-// probe's errors at those steps (probe_report.h); with --improvement, how often a run of one method
+// probe's errors at those steps, on D2 and on D1 (probe_report.h; --probe-error picks the errors); with --improvement, how often a run of one method
 // beats a run of another (improvement_report.h); with --iqm, each method's interquartile mean of
 // normalised returns across tasks (iqm_report.h). --by separates the runs of a method by a setting's
 // value (run_results.h, group_runs).
@@ -32,6 +32,7 @@ struct ReportArgs {
   std::vector<std::string> by;  // settings that separate runs into groups
   bool cost = false;
   bool probe = false;
+  std::vector<std::string> probe_errors;  // with --probe: which errors (probe_error_kinds())
   bool improvement = false;
   bool iqm = false;
 };
@@ -51,7 +52,7 @@ void run_report(const ReportArgs& args) {
   const std::vector<CurveGroup> runs = group_runs(load_runs({args.paths.begin(), args.paths.end()}), args.by);
   if (!args.at_given) steps = default_report_steps(runs);
   if (args.probe) {
-    fmt::print("{}", probe_report_table(runs, steps, args.markdown));
+    fmt::print("{}", probe_report_table(runs, steps, args.markdown, args.probe_errors));
     return;
   }
   if (args.improvement) {
@@ -86,6 +87,12 @@ void add_report_command(CLI::App& app) {
                     "too short to measure are named on stderr and left out");
   command->add_flag("--probe", args->probe,
                     "Print the pseudo-action probe's errors logged in train.csv (run.probe_samples) instead");
+  command->add_option("--probe-error", args->probe_errors,
+                      "With --probe: the errors to show, comma-separated: state_error (default; and pixel_error for "
+                      "pixel runs), position_error, velocity_error, reward_error, pixel_error")
+      ->delimiter(',')
+      ->allow_extra_args(false)
+      ->needs(command->get_option("--probe"));
   command->add_flag("--improvement", args->improvement,
                     "Print, for every pair of methods, how often a run of one beats a run of the other at those "
                     "steps (probability of improvement, 95% stratified bootstrap interval) instead");

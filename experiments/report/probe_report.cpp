@@ -1,6 +1,7 @@
 #include "experiments/report/probe_report.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +11,7 @@
 #include "core/util/config.h"
 #include "core/util/csv_table.h"
 #include "core/util/errors.h"
+#include "core/util/nearest_name.h"
 #include "core/util/env_step_text.h"
 #include "core/util/text_table.h"
 #include "core/trainer/pseudo_action_probe.h"
@@ -104,50 +106,36 @@ CurveGroup candidate_curve(const CurveGroup& group, const std::vector<ProbeRows>
 
 }  // namespace
 
-std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::vector<std::int64_t>& steps,
-                               bool markdown) {
-  // Which error kinds any run measured: pixel columns only when some pixel run rendered.
-  std::vector<std::vector<ProbeRows>> probes(runs.size());
-  bool any_pixels = false;
-  for (std::size_t g = 0; g < runs.size(); ++g) {
-    for (const SeedCurve& seed : runs[g].seeds) {
-      probes[g].push_back(read_probe_rows(seed.source));
-      for (const auto& [step, values] : probes[g].back()) {
-        for (const auto& [name, value] : values) {
-          if (name.find("pixel_error") != std::string::npos && !std::isnan(value)) any_pixels = true;
-        }
-      }
-    }
-  }
-  std::vector<std::string> kinds = {"state_error"};
-  if (any_pixels) kinds.push_back("pixel_error");
-  std::vector<std::string> scales(runs.size());
-  std::vector<std::string> distinct_scales;
-  for (std::size_t g = 0; g < runs.size(); ++g) {
-    scales[g] = group_probe_scale(runs[g]);
-    const bool seen = std::find(distinct_scales.begin(), distinct_scales.end(), scales[g]) != distinct_scales.end();
-    if (!scales[g].empty() && !seen) distinct_scales.push_back(scales[g]);
-  }
-  // A scale column only when the groups shown differ in it; the note under the table says which.
-  const bool scale_column = distinct_scales.size() > 1;
+const std::vector<std::string>& probe_error_kinds() {
+  static const std::vector<std::string> kinds = {"state_error", "position_error", "velocity_error", "reward_error",
+                                                 "pixel_error"};
+  return kinds;
+}
 
-  std::vector<std::string> header = {"task", "method", "env step"};
-  if (scale_column) header.push_back("scale");
-  for (const std::string& kind : kinds) {
-    for (const std::string& candidate : probe_candidate_names()) {
-      header.push_back(kinds.size() > 1 ? fmt::format("{} ({})", candidate, kind == "state_error" ? "state" : "pixel")
-                                        : candidate);
-    }
-  }
-  std::vector<ColumnAlign> align(scale_column ? 4 : 3, ColumnAlign::Left);
-  align.resize(header.size(), ColumnAlign::Right);
+void check_probe_error_kind(const std::string& kind, const std::string& option) {
+  const std::vector<std::string>& kinds = probe_error_kinds();
+  if (std::find(kinds.begin(), kinds.end(), kind) != kinds.end()) return;
+  // "reward" is the likeliest slip: the errors are named as train.csv's columns end.
+  const bool short_name = std::find(kinds.begin(), kinds.end(), kind + "_error") != kinds.end();
+  usage_error("{} {}: not an error the probe logs; allowed: {}{}", option, kind, fmt::join(kinds, ", "),
+              short_name ? fmt::format(" (did you mean '{}_error'?)", kind) : did_you_mean(kind, kinds));
+}
 
+namespace {
+
+// The rows of one view's table: `prefix` "" for D2's candidates, "d1_" for the d1 view's.
+std::vector<std::vector<std::string>> view_rows(const std::vector<CurveGroup>& runs,
+                                               const std::vector<std::vector<ProbeRows>>& probes,
+                                               const std::vector<std::string>& scales, bool scale_column,
+                                               const std::vector<std::string>& candidates,
+                                               const std::vector<std::string>& kinds, const std::string& prefix,
+                                               const std::vector<std::int64_t>& steps) {
   std::vector<std::vector<std::string>> rows;
   for (std::size_t g = 0; g < runs.size(); ++g) {
     std::vector<CurveGroup> columns;  // in header order
     for (const std::string& kind : kinds) {
-      for (const std::string& candidate : probe_candidate_names()) {
-        columns.push_back(candidate_curve(runs[g], probes[g], candidate, kind));
+      for (const std::string& candidate : candidates) {
+        columns.push_back(candidate_curve(runs[g], probes[g], prefix + candidate, kind));
       }
     }
     for (std::int64_t step : steps) {
@@ -159,6 +147,72 @@ std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::v
       rows.push_back(row);
     }
   }
+  return rows;
+}
+
+// "state" for state_error: the header's short name of a kind.
+std::string kind_word(const std::string& kind) { return kind.substr(0, kind.find('_')); }
+
+}  // namespace
+
+std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::vector<std::int64_t>& steps,
+                               bool markdown, std::vector<std::string> kinds) {
+  for (const std::string& kind : kinds) check_probe_error_kind(kind, "--probe-error");
+  std::vector<std::vector<ProbeRows>> probes(runs.size());
+  bool any_pixels = false, any_d1 = false;
+  for (std::size_t g = 0; g < runs.size(); ++g) {
+    for (const SeedCurve& seed : runs[g].seeds) {
+      probes[g].push_back(read_probe_rows(seed.source));
+      for (const auto& [step, values] : probes[g].back()) {
+        for (const auto& [name, value] : values) {
+          if (std::isnan(value)) continue;
+          if (name.find("pixel_error") != std::string::npos) any_pixels = true;
+          if (name.rfind("probe_d1_", 0) == 0) any_d1 = true;
+        }
+      }
+    }
+  }
+  // By default the state error, and the pixel error when some pixel run rendered.
+  if (kinds.empty()) {
+    kinds = {"state_error"};
+    if (any_pixels) kinds.push_back("pixel_error");
+  }
+  std::vector<std::string> scales(runs.size());
+  std::vector<std::string> distinct_scales;
+  for (std::size_t g = 0; g < runs.size(); ++g) {
+    scales[g] = group_probe_scale(runs[g]);
+    const bool seen = std::find(distinct_scales.begin(), distinct_scales.end(), scales[g]) != distinct_scales.end();
+    if (!scales[g].empty() && !seen) distinct_scales.push_back(scales[g]);
+  }
+  // A scale column only when the groups shown differ in it; the note under the table says which.
+  const bool scale_column = distinct_scales.size() > 1;
+  const auto table = [&](const std::vector<std::string>& candidates, const std::vector<std::string>& view_kinds,
+                         const std::string& prefix) {
+    std::vector<std::string> header = {"task", "method", "env step"};
+    if (scale_column) header.push_back("scale");
+    for (const std::string& kind : view_kinds) {
+      for (const std::string& candidate : candidates) {
+        header.push_back(view_kinds.size() > 1 ? fmt::format("{} ({})", candidate, kind_word(kind)) : candidate);
+      }
+    }
+    std::vector<ColumnAlign> align(scale_column ? 4 : 3, ColumnAlign::Left);
+    align.resize(header.size(), ColumnAlign::Right);
+    return format_table(header,
+                        view_rows(runs, probes, scales, scale_column, candidates, view_kinds, prefix, steps), align,
+                        markdown ? TableStyle::Markdown : TableStyle::Plain);
+  };
+
+  std::string text = table(probe_candidate_names(), kinds, "");
+  // The d1 view renders nothing, so it has every kind but the pixel error.
+  std::vector<std::string> d1_kinds;
+  for (const std::string& kind : kinds) {
+    if (kind != "pixel_error") d1_kinds.push_back(kind);
+  }
+  const bool d1_table = any_d1 && !d1_kinds.empty();
+  if (d1_table) {
+    text += "\nOn D1 windows (the d1 view: the action held for the window known exactly), the same samples count:\n\n" +
+            table(probe_d1_candidate_names(), d1_kinds, "d1_");
+  }
   const std::string scale_note =
       scale_column ? "each coordinate scaled by the spread of the recorded end states over the probed samples "
                      "(samples) or over every D2 transition drawn from (d2), as the scale column says (run.probe_scale)"
@@ -167,11 +221,13 @@ std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::v
             "(run.probe_scale = d2)"
           : "each coordinate scaled by the spread of the recorded end states over the probed samples "
             "(run.probe_scale = samples)";
-  return format_table(header, rows, align, markdown ? TableStyle::Markdown : TableStyle::Plain) +
-         "\nPseudo-action probe (docs/probe.md): normalised state error reached by replaying skipped-frame "
-         "transitions with each candidate action, " + scale_note + "; mean ± population std over seeds (seeds "
-         "counted), each seed's last probe at or before the step. recorded is the zero-error check; - where not "
-         "measured (idm: agents without an IDM).\n";
+  return text +
+         "\nPseudo-action probe (docs/probe.md): the error reached by replaying skipped-frame transitions with each "
+         "candidate action (" + fmt::format("{}", fmt::join(kinds, ", ")) + "; state, position and velocity errors "
+         "normalised, " + scale_note + "; the reward error |replayed reward sum - recorded sum|); mean ± population "
+         "std over seeds (seeds counted), each seed's last probe at or before the step. recorded is the zero-error "
+         "check; - where not measured (idm: agents without an IDM" +
+         (d1_table ? "; the D1 table: runs trained before the d1 view" : "") + ").\n";
 }
 
 std::vector<CurveGroup> probe_curves(const std::vector<CurveGroup>& runs, const std::string& kind) {
@@ -181,9 +237,18 @@ std::vector<CurveGroup> probe_curves(const std::vector<CurveGroup>& runs, const 
     group_probe_scale(group);  // refuses a group whose seeds logged with different scales
     std::vector<ProbeRows> seeds;
     for (const SeedCurve& seed : group.seeds) seeds.push_back(read_probe_rows(seed.source));
-    for (const std::string& candidate : probe_candidate_names()) {
-      if (candidate == "recorded") continue;
+    // D2's candidates, then the d1 view's ("idm (D1)"), which renders nothing: no pixel error.
+    std::vector<std::pair<std::string, std::string>> columns;  // (column's candidate, label)
+    for (const std::string& candidate : probe_candidate_names()) columns.emplace_back(candidate, candidate);
+    if (kind != "pixel_error") {
+      for (const std::string& candidate : probe_d1_candidate_names()) {
+        columns.emplace_back("d1_" + candidate, candidate + " (D1)");
+      }
+    }
+    for (const auto& [candidate, label] : columns) {
+      if (candidate == "recorded" || candidate == "d1_recorded") continue;
       CurveGroup curve = candidate_curve(group, seeds, candidate, kind);
+      curve.method = curve.label = label;
       // A figure draws only the seeds that measured the candidate.
       curve.seeds.erase(std::remove_if(curve.seeds.begin(), curve.seeds.end(),
                                        [](const SeedCurve& seed) { return seed.points.empty(); }),

@@ -1,7 +1,7 @@
 #pragma once
-// The probe table of `skipframe report --probe`: the pseudo-action probe's state error (and pixel
-// error, for pixel runs) that the trainer logged at its evaluations (train.csv's probe_* columns),
-// at given env steps, mean ± std over seeds, one row per task, method and step.
+// The probe tables of `skipframe report --probe`: the pseudo-action probe's errors that the trainer
+// logged at its evaluations (train.csv's probe_* columns), on D2 and in the d1 view, at given env
+// steps, mean ± std over seeds, one row per task, method and step.
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -25,13 +25,23 @@ ProbeRows read_probe_rows(const std::filesystem::path& run_directory);
 // names the scale the runs logged with (run.probe_scale), and a scale column appears when the
 // groups differ in it; UsageError for a group whose seeds logged with different scales (as for
 // probe_curves).
+// `kinds` are probe_error_kinds() (empty: state_error, and pixel_error where a pixel run rendered);
+// each kind gets its columns. Where some run logged the d1 view, a second table gives it (every kind
+// but pixel_error: the d1 view renders nothing).
 std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::vector<std::int64_t>& steps,
-                               bool markdown);
+                               bool markdown, std::vector<std::string> kinds = {});
+
+// The errors the probe logs per candidate (train.csv's probe_<candidate>_<kind>): state_error,
+// position_error, velocity_error, reward_error, pixel_error.
+const std::vector<std::string>& probe_error_kinds();
+
+// UsageError "OPTION KIND: not an error the probe logs; allowed: ..." unless `kind` is one of them.
+void check_probe_error_kind(const std::string& kind, const std::string& option);
 
 // The probe's trend over training as curves for plot_learning_curves: one group per run group
 // and candidate (not "recorded", the zero line), its `task` "<task> <method>" (one panel each),
-// each seed's probes as its points. `kind` is "state_error" or "pixel_error". Empty when no run
-// logged a probe of that kind.
+// each seed's probes as its points, then the d1 view's candidates, labelled "idm (D1)" (not for
+// pixel_error). `kind` is one of probe_error_kinds(). Empty when no run logged a probe of that kind.
 std::vector<CurveGroup> probe_curves(const std::vector<CurveGroup>& runs, const std::string& kind);
 
 }  // namespace skipframe

@@ -64,23 +64,59 @@ TEST(ProbeCommand, SacIdmRunGivesEveryCandidate) {
   // the run has not reached has no value.
   const auto probes = run_skipframe("report " + dir + " --probe --at 600,700");
   ASSERT_EQ(probes.exit_status, 0) << probes.err;
-  std::istringstream lines(probes.out);
-  std::string line, at_600, at_700;
-  while (std::getline(lines, line)) {
-    if (line.find("sac_idm") == std::string::npos) continue;
-    if (line.find(" 600 ") != std::string::npos) at_600 = line;
-    if (line.find(" 700 ") != std::string::npos) at_700 = line;
-  }
+  // The D2 table, then the d1 view's.
+  const auto d1_at = probes.out.find("On D1 windows");
+  ASSERT_NE(d1_at, std::string::npos) << probes.out;
+  const auto line_of = [](const std::string& text, const std::string& step) {
+    std::istringstream lines(text);
+    for (std::string line; std::getline(lines, line);) {
+      if (line.find("sac_idm") != std::string::npos && line.find(" " + step + " ") != std::string::npos) return line;
+    }
+    return std::string();
+  };
+  const std::string at_600 = line_of(probes.out.substr(0, d1_at), "600");
+  const std::string at_700 = line_of(probes.out.substr(0, d1_at), "700");
   ASSERT_FALSE(at_600.empty()) << probes.out;
   ASSERT_FALSE(at_700.empty()) << probes.out;
   EXPECT_EQ(std::count(at_600.begin(), at_600.end(), '('), 6) << at_600;  // every candidate, "(1)" seed
   EXPECT_EQ(at_700.find('('), std::string::npos) << at_700;
+  // On D1: recorded (exactly 0: the window's own action), idm and random.
+  const std::string d1_600 = line_of(probes.out.substr(d1_at), "600");
+  EXPECT_EQ(std::count(d1_600.begin(), d1_600.end(), '('), 3) << d1_600;
+  EXPECT_NE(d1_600.find(" 0 ± 0 (1) "), std::string::npos) << d1_600;
+  EXPECT_NE(probes.out.substr(d1_at).find("recorded  "), std::string::npos) << probes.out;
+
+  // --probe-error picks the errors: a column per candidate and error, in both tables.
+  const auto errors = run_skipframe("report " + dir + " --probe --at 600 --probe-error position_error,reward_error");
+  ASSERT_EQ(errors.exit_status, 0) << errors.err;
+  for (const char* header : {"idm (position)", "idm (reward)", "random (reward)", "best (reward)"}) {
+    EXPECT_NE(errors.out.find(header), std::string::npos) << header << "\n" << errors.out;
+  }
+  EXPECT_EQ(errors.out.find("(state)"), std::string::npos) << errors.out;
+  EXPECT_NE(errors.out.find("On D1 windows"), std::string::npos) << errors.out;
+  const auto bad_error = run_skipframe("report " + dir + " --probe --probe-error reward");
+  EXPECT_EQ(bad_error.exit_status, 2);
+  EXPECT_NE(bad_error.err.find("--probe-error reward: not an error the probe logs; allowed: state_error, "
+                               "position_error, velocity_error, reward_error, pixel_error (did you mean 'reward_error'?)"),
+            std::string::npos)
+      << bad_error.err;
+  EXPECT_EQ(run_skipframe("report " + dir + " --probe-error reward_error").exit_status, 2) << "needs --probe";
 
   // plot --probe: the trend as a figure; a state run has no pixel errors to draw.
   const std::string png = fresh_temp_dir("probe_plot") + "/probe.png";
   const auto plotted = run_skipframe("plot " + dir + " --probe state_error --out " + png);
   ASSERT_EQ(plotted.exit_status, 0) << plotted.err;
   EXPECT_TRUE(std::filesystem::exists(png));
+  // average, idm, best, hold and random on D2; idm (D1) and random (D1).
+  EXPECT_NE(plotted.out.find("with 7 candidate curves in all"), std::string::npos) << plotted.out;
+  for (const char* kind : {"position_error", "velocity_error", "reward_error"}) {
+    const auto other = run_skipframe("plot " + dir + " --probe " + kind + " --out " + png);
+    EXPECT_EQ(other.exit_status, 0) << kind << ": " << other.err;
+    EXPECT_NE(other.out.find("with 7 candidate curves in all"), std::string::npos) << other.out;
+  }
+  const auto bad_kind = run_skipframe("plot " + dir + " --probe state --out " + png);
+  EXPECT_EQ(bad_kind.exit_status, 2);
+  EXPECT_NE(bad_kind.err.find("--probe state: not an error the probe logs"), std::string::npos) << bad_kind.err;
   const auto no_pixels = run_skipframe("plot " + dir + " --probe pixel_error --out " + png);
   EXPECT_EQ(no_pixels.exit_status, 2);
   EXPECT_NE(no_pixels.err.find("pixel_error"), std::string::npos) << no_pixels.err;
