@@ -114,8 +114,14 @@ void ReplayStore::load(const std::filesystem::path& path) {
     for (const SavedOption& option : expected) {
       const auto value = in.read_value<std::int64_t>();
       if (value != option.value) {
-        usage_error("{} was saved with {} = {}; this store has {} = {}: load it into a store with the same options",
-                    file, option.name, value, option.name, option.value);
+        // The one a binary can change under a run: a task that began to keep its episode's model
+        // values with the simulator state (Task::episode_model).
+        const std::string why = std::string(option.name) == "physics_state_dim"
+                                    ? ": the binary that saved it laid the task's simulator state out otherwise; "
+                                      "continue it with that binary"
+                                    : ": load it into a store with the same options";
+        usage_error("{} was saved with {} = {}; this store has {} = {}{}", file, option.name, value, option.name,
+                    option.value, why);
       }
     }
 

@@ -30,7 +30,9 @@ DmcEnv::DmcEnv(std::unique_ptr<Task> task, const EnvOptions& options)
   std::vector<double> probe;
   task_->observation(physics_, probe);
   spec_.state_dim = static_cast<int>(probe.size());
-  spec_.physics_state_dim = physics_.flat_state_size();
+  std::vector<double> episode_model;
+  task_->episode_model(physics_, episode_model);
+  spec_.physics_state_dim = physics_.flat_state_size() + static_cast<int>(episode_model.size());
   spec_.physics_qpos_dim = m->nq;
   spec_.physics_qvel_dim = m->nv;
   if (options.observation_kind == ObservationKind::Pixels) {
@@ -93,7 +95,7 @@ void DmcEnv::observe(TimeStep& time_step, bool render) {
   time_step.state.clear();
   time_step.state.reserve(spec_.state_dim);
   task_->observation(physics_, time_step.state);
-  physics_.flat_state(time_step.physics);
+  physics_state(time_step.physics);
   if (render && spec_.observation_kind == ObservationKind::Pixels) {
     time_step.pixels.resize(spec_.frame_bytes());
     render_into(time_step.pixels.data());
@@ -122,8 +124,15 @@ void DmcEnv::restore_physics(const std::vector<double>& flat) {
     usage_error("{}: a physics state of {} values; this task's has {}", spec_.task, flat.size(),
                 spec_.physics_state_dim);
   }
+  // The model first: set_flat_state recomputes positions (the target's among them) from it.
+  task_->set_episode_model(physics_, flat.data() + physics_.flat_state_size());
   physics_.set_flat_state(flat.data());
   episode_running_ = false;  // the episode's step count no longer describes this state
+}
+
+void DmcEnv::physics_state(std::vector<double>& out) const {
+  physics_.flat_state(out);
+  task_->episode_model(physics_, out);
 }
 
 void DmcEnv::step_physics(const std::vector<double>& action) {

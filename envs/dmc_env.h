@@ -46,7 +46,7 @@ class DmcEnv : public Env, public PhysicsReplay {
   void restore_physics(const std::vector<double>& flat) override;
   void step_physics(const std::vector<double>& action) override;
   double physics_reward() const override { return task_->reward(physics_); }
-  void physics_state(std::vector<double>& out) const override { physics_.flat_state(out); }
+  void physics_state(std::vector<double>& out) const override;
   std::vector<std::string> coordinate_names() const override;
 
  private:

@@ -30,7 +30,8 @@ struct EnvSpec {
   int episode_steps = 1000;          // control steps per episode (no early termination)
   int default_action_repeat = 1;     // the paper's K for this task
   std::string camera;                // camera the pixels come from
-  // TimeStep::physics: [time, qpos, qvel, act, qacc_warmstart] (Physics::flat_state).
+  // TimeStep::physics: [time, qpos, qvel, act, qacc_warmstart] (Physics::flat_state), then the
+  // model values the episode set (Task::episode_model: reacher-easy's target).
   int physics_state_dim = 0;
   int physics_qpos_dim = 0;          // nq: qpos starts at index 1
   int physics_qvel_dim = 0;          // nv: qvel follows qpos

@@ -16,4 +16,8 @@ void Task::apply_action(Physics& physics, const std::vector<double>& action) con
   physics.set_control(action.data());
 }
 
+void Task::episode_model(const Physics&, std::vector<double>&) const {}
+
+void Task::set_episode_model(Physics&, const double*) const {}
+
 }  // namespace skipframe

@@ -41,6 +41,14 @@ class Task {
   // Writes an agent action into ctrl. Default: copied unclipped, as dm_control does. Tasks whose
   // agent-facing range differs from ctrlrange (reach-duplo) rescale here.
   virtual void apply_action(Physics& physics, const std::vector<double>& action) const;
+
+  // The model values initialize_episode sets (reacher-easy's target, finger-spin's damping), which
+  // the simulator state does not hold. DmcEnv appends them to every TimeStep::physics and writes
+  // them back on restore_physics, so a replayed window has the model its episode had: its rewards,
+  // its frames and, where the values enter the dynamics, its steps. Always the same count; none by
+  // default.
+  virtual void episode_model(const Physics& physics, std::vector<double>& out) const;
+  virtual void set_episode_model(Physics& physics, const double* values) const;
 };
 
 }  // namespace skipframe

@@ -47,6 +47,22 @@ class FingerSpin : public Task {
     throw std::runtime_error("finger-spin: could not find a collision-free state after 1000 attempts");
   }
 
+  // The spinner's damping (the model file's 0.5 until the first episode) and the sites' alphas: a
+  // replay on an env that never began an episode would spin the body another way.
+  void episode_model(const Physics& physics, std::vector<double>& out) const override {
+    const mjModel* m = physics.model();
+    out.insert(out.end(), {m->dof_damping[m->jnt_dofadr[physics.joint_id("hinge")]],
+                           static_cast<double>(m->site_rgba[4 * physics.site_id("target") + 3]),
+                           static_cast<double>(m->site_rgba[4 * physics.site_id("tip") + 3])});
+  }
+
+  void set_episode_model(Physics& physics, const double* values) const override {
+    mjModel* m = physics.model();
+    m->dof_damping[m->jnt_dofadr[physics.joint_id("hinge")]] = values[0];
+    m->site_rgba[4 * physics.site_id("target") + 3] = static_cast<float>(values[1]);
+    m->site_rgba[4 * physics.site_id("tip") + 3] = static_cast<float>(values[2]);
+  }
+
   void observation(const Physics& physics, std::vector<double>& out) const override {
     // All from sensordata, as dm_control reads it.
     // position: proximal, distal joint angles, tip - spinner in x and z;

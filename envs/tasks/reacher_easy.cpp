@@ -40,6 +40,21 @@ class ReacherEasy : public Task {
     m->geom_pos[3 * target + 1] = radius * std::cos(angle);
   }
 
+  // The target's size and x-y position: a replay without them rewards and draws another target.
+  void episode_model(const Physics& physics, std::vector<double>& out) const override {
+    const mjModel* m = physics.model();
+    const int target = physics.geom_id("target");
+    out.insert(out.end(), {m->geom_size[3 * target], m->geom_pos[3 * target + 0], m->geom_pos[3 * target + 1]});
+  }
+
+  void set_episode_model(Physics& physics, const double* values) const override {
+    mjModel* m = physics.model();
+    const int target = physics.geom_id("target");
+    m->geom_size[3 * target] = values[0];
+    m->geom_pos[3 * target + 0] = values[1];
+    m->geom_pos[3 * target + 1] = values[2];
+  }
+
   void observation(const Physics& physics, std::vector<double>& out) const override {
     // position: qpos (shoulder, wrist); to_target: target - finger in x, y; velocity: qvel.
     const mjModel* m = physics.model();

@@ -129,30 +129,38 @@ TEST_P(EveryTask, SkippedRenderLeavesPixelsEmpty) {
   EXPECT_EQ(step.state.size(), static_cast<std::size_t>(env->spec().state_dim));
 }
 
-// The pseudo-action probe restores stored states and replays actions on them: a stored state and
-// its step's action must give that step's next stored state bit for bit, at each of an episode's
-// first 300 steps (all of reach-duplo's 250, its free brick included, whose quaternion MuJoCo
-// normalises in place).
+// The pseudo-action probe and the oracle restore stored states on an env of their own, which never
+// begins an episode, and replay actions on them: a stored state and its step's action must give
+// that step's next stored state bit for bit, and its reward, at each of an episode's first 300
+// steps (all of reach-duplo's 250, its free brick included, whose quaternion MuJoCo normalises in
+// place). The model values an episode sets travel with the state (Task::episode_model: reacher's
+// target, finger-spin's damping), so the last state also renders to the recorded frame.
 TEST_P(EveryTask, EveryStoredStateReplaysItsStepBitForBit) {
-  const auto env = make_env(GetParam(), EnvOptions{});
-  const auto replay = make_env(GetParam(), EnvOptions{});
+  const auto env = make_env(GetParam(), pixels(32));
+  const auto replay = make_env(GetParam(), pixels(32));
   RandomState actions(8);
   TimeStep step = env->reset(6);
-  replay->reset(6);
-  int replayed = 0, different = 0;
+  int replayed = 0, different = 0, different_rewards = 0;
   for (int i = 0; i < 300 && !step.last(); ++i) {
     const std::vector<double> start = step.physics;
     const std::vector<double> action = uniform_random_action(env->spec(), actions);
-    step = env->step(action);
+    step = env->step(action, false);
     replay->restore_physics(start);
     replay->step_physics(action);
     std::vector<double> reached;
-    replay->physics().flat_state(reached);
+    replay->physics_state(reached);
     ++replayed;
     if (reached != step.physics) ++different;
+    if (replay->physics_reward() != step.reward) ++different_rewards;
   }
   EXPECT_GE(replayed, 100);
   EXPECT_EQ(different, 0) << "of " << replayed << " steps";
+  EXPECT_EQ(different_rewards, 0) << "of " << replayed << " steps";
+  // reacher's reward is 0 until the finger touches the target, which random actions may never do;
+  // the frame shows the target wherever it is.
+  const std::vector<std::uint8_t> recorded = env->render();
+  replay->restore_physics(step.physics);
+  EXPECT_TRUE(replay->render() == recorded) << "the replayed state draws another frame than the recorded one";
 }
 
 INSTANTIATE_TEST_SUITE_P(Suite, EveryTask, ::testing::ValuesIn(task_names()),
