@@ -118,7 +118,7 @@ void ReplayStore::load(const std::filesystem::path& path) {
         // values with the simulator state (Task::episode_model).
         const std::string why = std::string(option.name) == "physics_state_dim"
                                     ? ": the binary that saved it laid the task's simulator state out otherwise; "
-                                      "continue it with that binary"
+                                      "resume or probe it with that binary"
                                     : ": load it into a store with the same options";
         usage_error("{} was saved with {} = {}; this store has {} = {}{}", file, option.name, value, option.name,
                     option.value, why);

@@ -106,6 +106,7 @@ void add_report_command(CLI::App& app) {
   cost->excludes(probe)->excludes(improvement)->excludes(iqm);
   probe->excludes(improvement)->excludes(iqm);
   improvement->excludes(iqm);
+  command->get_option("--by")->excludes(cost);  // the cost table groups by task, method and variant alone
   command->callback([args, at] {
     args->at_given = at->count() > 0;
     run_report(*args);

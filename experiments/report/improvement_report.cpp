@@ -63,8 +63,9 @@ std::string improvement_table(const std::vector<CurveGroup>& runs, const std::ve
       // The later method in the listing order first; methods outside the registries (a swapped
       // part's "name[part=X]") follow, by name; one method's --by settings, the later one first.
       const auto later = [](const CurveGroup& a, const CurveGroup& b) {
-        return std::make_tuple(method_order(a.method), a.method, a.setting) >
-               std::make_tuple(method_order(b.method), b.method, b.setting);
+        const auto method_a = std::make_pair(method_order(a.method), a.method);
+        const auto method_b = std::make_pair(method_order(b.method), b.method);
+        return method_a != method_b ? method_a > method_b : setting_less(b, a);
       };
       if (x.reference || y.reference || !same_setting(x, y) || !later(x, y)) continue;
       pairs[PairKey{x.method, x.setting, y.method, y.setting, x.obs, x.variant}][x.task] = {&x, &y};

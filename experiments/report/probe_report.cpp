@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cmath>
@@ -150,6 +151,32 @@ std::vector<std::vector<std::string>> view_rows(const std::vector<CurveGroup>& r
   return rows;
 }
 
+// The recorded actions replayed from a stored state must reach the stored end: a group where they
+// do not (reacher-easy's reward and frames from binaries that did not store its target) gets one
+// warning per kind, as none of its candidates' errors of that kind are the episode's.
+void warn_of_unfaithful_replays(const std::vector<CurveGroup>& runs, const std::vector<std::vector<ProbeRows>>& probes,
+                                const std::vector<std::string>& kinds) {
+  constexpr double kReplayTolerance = 1e-4;  // rewards are stored as float32: ~1e-7 off
+  for (std::size_t g = 0; g < runs.size(); ++g) {
+    for (const std::string& kind : kinds) {
+      double worst = 0.0;
+      for (const ProbeRows& seed : probes[g]) {
+        for (const auto& [step, values] : seed) {
+          for (const char* view : {"probe_recorded_", "probe_d1_recorded_"}) {
+            const auto found = values.find(view + kind);
+            if (found != values.end() && !std::isnan(found->second)) worst = std::max(worst, found->second);
+          }
+        }
+      }
+      if (worst > kReplayTolerance) {
+        spdlog::warn("{} {}: the recorded actions replay to a {} of up to {:.3g}, not 0, so its {}s are not the "
+                     "episode's (docs/probe.md, \"What is stored\")",
+                     runs[g].task, runs[g].label, kind, worst, kind);
+      }
+    }
+  }
+}
+
 // "state" for state_error: the header's short name of a kind.
 std::string kind_word(const std::string& kind) { return kind.substr(0, kind.find('_')); }
 
@@ -170,6 +197,24 @@ std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::v
           if (name.rfind("probe_d1_", 0) == 0) any_d1 = true;
         }
       }
+    }
+  }
+  // A kind asked for that no run logged would be a table of dashes.
+  for (const std::string& kind : kinds) {
+    bool logged = false;
+    for (const auto& group : probes) {
+      for (const ProbeRows& seed : group) {
+        for (const auto& [step, values] : seed) {
+          for (const auto& [name, value] : values) {
+            logged = logged || (!std::isnan(value) && name.size() > kind.size() &&
+                                name.compare(name.size() - kind.size(), kind.size(), kind) == 0);
+          }
+        }
+      }
+    }
+    if (!logged) {
+      usage_error("--probe-error {}: none of the {} run groups logged it (runs trained before the probe measured it, "
+                  "or a state run's pixel error)", kind, runs.size());
     }
   }
   // By default the state error, and the pixel error when some pixel run rendered.
@@ -202,6 +247,7 @@ std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::v
                         markdown ? TableStyle::Markdown : TableStyle::Plain);
   };
 
+  warn_of_unfaithful_replays(runs, probes, kinds);
   std::string text = table(probe_candidate_names(), kinds, "");
   // The d1 view renders nothing, so it has every kind but the pixel error.
   std::vector<std::string> d1_kinds;

@@ -6,9 +6,11 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <tuple>
@@ -299,70 +301,120 @@ void check_by_keys(const std::vector<RunResult>& runs, const std::vector<std::st
   }
 }
 
+// The --by keys' values of a run, "unset" where its config.toml lacks the key.
+std::vector<std::string> setting_values(const RunResult& run, const std::vector<std::string>& by_keys) {
+  std::vector<std::string> values;
+  for (const std::string& key : by_keys) {
+    const auto value = run.settings.find(key);
+    values.push_back(value == run.settings.end() ? "unset" : value->second);
+  }
+  return values;
+}
+
 // The label part of the --by keys: each key's last part ("critic_lr=0.0001"), or the whole key when
 // two keys share their last part.
-std::string setting_text(const RunResult& run, const std::vector<std::string>& by_keys) {
+std::string setting_text(const std::vector<std::string>& values, const std::vector<std::string>& by_keys) {
   std::vector<std::string> parts;
-  for (const std::string& key : by_keys) {
+  for (std::size_t i = 0; i < by_keys.size(); ++i) {
+    const std::string& key = by_keys[i];
     const std::string last = key.substr(key.rfind('.') + 1);
     const bool shared = std::count_if(by_keys.begin(), by_keys.end(), [&last](const std::string& other) {
                           return other.substr(other.rfind('.') + 1) == last;
                         }) > 1;
-    const auto value = run.settings.find(key);
-    parts.push_back(fmt::format("{}={}", shared ? key : last, value == run.settings.end() ? "unset" : value->second));
+    parts.push_back(fmt::format("{}={}", shared ? key : last, values[i]));
   }
   return fmt::format("{}", fmt::join(parts, ", "));
 }
 
+std::optional<double> as_number(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size()) return std::nullopt;
+  return value;
+}
+
 // Settings that change what a run learns. Storage choices (compression, keeping physics states,
-// storing skipped frames for probes) and bookkeeping (run.*: seed, threads, checkpoints, probes)
-// do not; method.* names the method's parts, which the label already shows.
-bool changes_learning(const std::string& key) {
-  for (const char* ignored : {"buffer.compression", "buffer.physics", "buffer.skipped_frames"}) {
+// storing skipped frames for probes), speed and logging (channels_last, metrics_interval), the
+// renderer for a states run, and bookkeeping (run.*: seed, threads, checkpoints, probes) do not;
+// method.* names the method's parts, which the label already shows.
+bool changes_learning(const std::string& key, const std::string& obs) {
+  for (const char* ignored : {"buffer.compression", "buffer.physics", "buffer.skipped_frames", "agent.channels_last",
+                              "agent.metrics_interval"}) {
     if (key == ignored) return false;
   }
+  if (obs == "states" && key.rfind("env.render_", 0) == 0) return false;
   for (const char* section : {"agent.", "env.", "train.", "buffer."}) {
     if (key.rfind(section, 0) == 0) return true;
   }
   return false;
 }
 
-// One warning per method label and set of differing keys, naming the tasks: runs pooled as seeds
-// of one method must differ in the seed only, or the mean over them mixes two experiments.
-template <typename Key>
-void warn_of_pooled_settings(const std::map<Key, CurveGroup>& groups,
-                             const std::map<Key, std::vector<const RunResult*>>& members) {
-  std::map<std::pair<std::string, std::string>, std::vector<std::string>> tasks_of;  // (method, differences) -> tasks
-  for (const auto& [key, runs] : members) {
-    if (runs.size() < 2) continue;
-    std::map<std::string, std::set<std::string>> values_of;
-    for (const RunResult* run : runs) {
-      for (const auto& [setting, value] : run->settings) {
-        if (changes_learning(setting)) values_of[setting].insert(value);
-      }
+// How runs pooled as seeds of one group differ in settings that change what is learned: "" when they
+// do not, else "agent.critic_lr (0.0001, 0.001); `--by agent.critic_lr` separates them". A key only
+// some runs recorded comes from binaries older than the setting: only the values recorded count.
+struct SettingValueLess {
+  bool operator()(const std::string& a, const std::string& b) const { return setting_value_less(a, b); }
+};
+
+std::string pooled_differences(const std::vector<const RunResult*>& runs) {
+  if (runs.size() < 2) return "";
+  std::map<std::string, std::set<std::string, SettingValueLess>> values_of;  // in the order --by lists values
+  for (const RunResult* run : runs) {
+    for (const auto& [setting, value] : run->settings) {
+      if (changes_learning(setting, run->obs)) values_of[setting].insert(value);
     }
-    std::vector<std::string> differing, keys;
-    // A key only some runs recorded comes from binaries older than the setting: only the values
-    // recorded are compared.
-    for (const auto& [setting, values] : values_of) {
-      if (values.size() < 2) continue;
-      differing.push_back(fmt::format("{} ({})", setting, fmt::join(values, ", ")));
-      keys.push_back(setting);
+  }
+  std::vector<std::string> differing, keys;
+  for (const auto& [setting, values] : values_of) {
+    if (values.size() < 2) continue;
+    differing.push_back(fmt::format("{} ({})", setting, fmt::join(values, ", ")));
+    keys.push_back(setting);
+  }
+  if (differing.empty()) return "";
+  // One --by is enough when the first key's values fix every other differing key's (the four
+  // learning rates of a preset's override); otherwise each key is named.
+  std::map<std::string, std::map<std::string, std::set<std::string>>> others_by_first;
+  for (const RunResult* run : runs) {
+    const auto first = run->settings.find(keys.front());
+    for (const std::string& key : keys) {
+      const auto value = run->settings.find(key);
+      others_by_first[first == run->settings.end() ? "unset" : first->second][key].insert(
+          value == run->settings.end() ? "unset" : value->second);
     }
-    if (differing.empty()) continue;
-    const CurveGroup& group = groups.at(key);
-    const std::string method = group.method + (group.variant.empty() ? "" : " (" + group.variant + ")");
-    tasks_of[{method, fmt::format("{}; `--by {}` separates them", fmt::join(differing, "; "), keys.front())}]
-        .push_back(group.task);
   }
-  for (const auto& [what, tasks] : tasks_of) {
-    spdlog::warn("{} on {} pools runs that differ in {}", what.first, fmt::join(tasks, ", "), what.second);
+  bool first_decides = true;
+  for (const auto& entry : others_by_first) {
+    for (const auto& values : entry.second) first_decides = first_decides && values.second.size() == 1;
   }
+  std::vector<std::string> options;
+  for (const std::string& key : keys) {
+    options.push_back("--by " + key);
+    if (first_decides) break;
+  }
+  return fmt::format("{}; `{}` separates them", fmt::join(differing, "; "), fmt::join(options, " "));
 }
 
 }  // namespace
 
-std::vector<CurveGroup> group_runs(const std::vector<RunResult>& runs, const std::vector<std::string>& by_keys) {
+bool setting_value_less(const std::string& a, const std::string& b) {
+  if (a == b) return false;
+  if (a == "unset" || b == "unset") return a == "unset";
+  const std::optional<double> x = as_number(a), y = as_number(b);
+  if (x && y && *x != *y) return *x < *y;
+  return natural_less(a, b) || (!natural_less(b, a) && a < b);
+}
+
+bool setting_less(const CurveGroup& a, const CurveGroup& b) {
+  return std::lexicographical_compare(a.setting_values.begin(), a.setting_values.end(), b.setting_values.begin(),
+                                      b.setting_values.end(), setting_value_less);
+}
+
+std::vector<CurveGroup> group_runs(const std::vector<RunResult>& runs, const std::vector<std::string>& by) {
+  std::vector<std::string> by_keys;  // each key once
+  for (const std::string& key : by) {
+    if (std::find(by_keys.begin(), by_keys.end(), key) == by_keys.end()) by_keys.push_back(key);
+  }
   check_by_keys(runs, by_keys);
   using Key = std::tuple<std::string, std::string, std::string, std::string, std::string, int>;
   std::map<Key, CurveGroup> groups;
@@ -370,7 +422,8 @@ std::vector<CurveGroup> group_runs(const std::vector<RunResult>& runs, const std
   std::set<std::string> observation_kinds;
   for (const RunResult& run : runs) {
     observation_kinds.insert(run.obs);
-    const std::string setting = setting_text(run, by_keys);
+    const std::vector<std::string> values = setting_values(run, by_keys);
+    const std::string setting = setting_text(values, by_keys);
     const Key key{run.task, run.method, run.variant, setting, run.obs, run.action_repeat};
     members[key].push_back(&run);
     CurveGroup& group = groups[key];
@@ -378,6 +431,7 @@ std::vector<CurveGroup> group_runs(const std::vector<RunResult>& runs, const std
     group.method = run.method;
     group.variant = run.variant;
     group.setting = setting;
+    group.setting_values = values;
     group.obs = run.obs;
     group.action_repeat = run.action_repeat;
     SeedCurve seed;
@@ -389,9 +443,12 @@ std::vector<CurveGroup> group_runs(const std::vector<RunResult>& runs, const std
     group.seeds.push_back(std::move(seed));
   }
 
-  warn_of_pooled_settings(groups, members);
   std::vector<CurveGroup> ordered;
-  for (auto& entry : groups) ordered.push_back(std::move(entry.second));
+  std::vector<std::string> differences;  // pooled_differences of each of `ordered`
+  for (auto& entry : groups) {
+    ordered.push_back(std::move(entry.second));
+    differences.push_back(pooled_differences(members[entry.first]));
+  }
   const bool mixed_obs = observation_kinds.size() > 1;
   for (CurveGroup& group : ordered) {
     group.label = group.method;
@@ -414,6 +471,18 @@ std::vector<CurveGroup> group_runs(const std::vector<RunResult>& runs, const std
     if (ambiguous_labels.count(group.label) != 0) group.label += fmt::format(" K={}", group.action_repeat);
   }
 
+  // Runs pooled as seeds must differ in the seed only, or the mean over them mixes two experiments:
+  // one warning per label and difference, naming its tasks.
+  std::map<std::pair<std::string, std::string>, std::vector<std::string>> tasks_of;
+  for (std::size_t g = 0; g < ordered.size(); ++g) {
+    if (differences[g].empty()) continue;
+    std::vector<std::string>& tasks = tasks_of[{ordered[g].label, differences[g]}];
+    if (std::find(tasks.begin(), tasks.end(), ordered[g].task) == tasks.end()) tasks.push_back(ordered[g].task);
+  }
+  for (const auto& [what, tasks] : tasks_of) {
+    spdlog::warn("{} on {} pools runs that differ in {}", what.first, fmt::join(tasks, ", "), what.second);
+  }
+
   for (CurveGroup& group : ordered) {
     std::sort(group.seeds.begin(), group.seeds.end(), [](const SeedCurve& a, const SeedCurve& b) {
       return a.seed != b.seed ? a.seed < b.seed : a.source < b.source;
@@ -431,7 +500,7 @@ std::vector<CurveGroup> group_runs(const std::vector<RunResult>& runs, const std
     if (method_order(a.method) != method_order(b.method)) return method_order(a.method) < method_order(b.method);
     if (a.method != b.method) return a.method < b.method;
     if (a.variant != b.variant) return natural_less(a.variant, b.variant);
-    if (a.setting != b.setting) return a.setting < b.setting;
+    if (a.setting != b.setting) return setting_less(a, b);
     if (a.obs != b.obs) return a.obs < b.obs;
     return a.action_repeat < b.action_repeat;
   });

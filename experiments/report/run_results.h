@@ -46,6 +46,7 @@ struct CurveGroup {
   std::string method;   // sac_idm, ... or a peer's agent name (DrQ-v2)
   std::string variant;  // sweep label ("K=4"), empty when none
   std::string setting;  // the values of report --by's keys ("critic_lr=0.0001"), empty without --by
+  std::vector<std::string> setting_values;  // those values alone, one per key ("unset" where not recorded)
   std::string obs;      // pixels | states
   int action_repeat = 0;  // 0 when unknown (peers' CSVs)
   bool reference = false;  // a peer's curve rather than one of our runs
@@ -115,8 +116,14 @@ std::vector<RunResult> load_runs(const std::vector<std::filesystem::path>& paths
 // label then names: "sac (critic_lr=0.0001)"; a run whose config.toml lacks the key (a binary older
 // than it) has the value "unset". UsageError when no run has a key, with the nearest key named.
 // Runs pooled in one group that differ in a setting that changes what is learned (agent.*, env.*,
-// train.*, the buffers' capacities) get one warning naming the keys, values and the --by to use.
+// train.*, the buffers' capacities; not speed, logging or a states run's renderer) get one warning
+// per label naming the keys, values and the --by to use. A key given twice counts once.
 std::vector<CurveGroup> group_runs(const std::vector<RunResult>& runs, const std::vector<std::string>& by_keys = {});
+
+// The order of --by values: "unset" first, then numbers by value (1e-05 before 0.001), then text in
+// natural order; setting_less compares two groups' values key by key.
+bool setting_value_less(const std::string& a, const std::string& b);
+bool setting_less(const CurveGroup& a, const CurveGroup& b);
 
 // The help of `report --by` and `plot --by`, which hand their keys to group_runs.
 inline constexpr const char* kSeparateByHelp =

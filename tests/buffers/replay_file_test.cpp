@@ -1,5 +1,6 @@
 // Checkpoints: save and load give back the same store, mid-episode included, so that training
 // resumes exactly; a file that does not fit the store is refused with a message.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -189,6 +190,22 @@ TEST_F(ReplayFile, AStoreWithOtherOptionsIsRefusedNamingTheKey) {
   other_capacity.d1_capacity = 31;
   ReplayStore smaller(other_capacity);
   EXPECT_THROW(smaller.load(path), UsageError);
+  // A binary that lays the task's simulator state out otherwise (Task::episode_model) is named as the cause.
+  ReplayOptions longer_states = options;
+  longer_states.physics_state_dim = options.physics_state_dim + 3;
+  ReplayStore newer(longer_states);
+  try {
+    newer.load(path);
+    FAIL() << "no error";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find(fmt::format("was saved with physics_state_dim = {}; this store has "
+                                                     "physics_state_dim = {}: the binary that saved it laid the "
+                                                     "task's simulator state out otherwise; resume or probe it with "
+                                                     "that binary",
+                                                     options.physics_state_dim, options.physics_state_dim + 3)),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST_F(ReplayFile, TruncatedOrForeignFilesAreRefusedAndLeaveTheStoreEmpty) {

@@ -8,6 +8,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "core/util/png_image.h"
@@ -407,6 +408,94 @@ TEST(ReportCommand, RunsPooledAsSeedsThatDifferInASettingAreNamedAndSeparatedByI
   const auto plot = run_skipframe("plot " + dir.string() + " --by agent.critic_lr --out " + (dir / "lr.png").string());
   ASSERT_EQ(plot.exit_status, 0) << plot.err;
   EXPECT_NE(plot.out.find("(6 runs in 3 curves, 1 panel)"), std::string::npos) << plot.out;
+}
+
+TEST(ReportCommand, ByValuesSortAsNumbersAndARepeatedKeyCountsOnce) {
+  const fs::path dir = testing::fresh_temp_dir("report_by_order");
+  // critic_lr 1e-05, 0.0003 and 0.001 sort as numbers, not as text ("0.0003" < "0.001" < "1e-05");
+  // batch sizes 256 and 1024 likewise.
+  int seed = 0;
+  for (const auto& [lr, batch, value] : std::vector<std::tuple<std::string, int, double>>{
+           {"1e-05", 1024, 100}, {"1e-05", 1024, 120}, {"0.0003", 256, 300}, {"0.0003", 256, 320},
+           {"0.001", 256, 500}, {"0.001", 256, 520}}) {
+    FakeRun run = make_run("cheetah-run", "sac", ++seed % 2 + 1, {{0, 0}, {100000, value}});
+    run.extra_toml = fmt::format("\n[agent]\ncritic_lr = {}\n\n[train]\nbatch_size = {}\n", lr, batch);
+    write_fake_run(dir / fmt::format("run{}", seed), run);
+  }
+  const auto table = run_skipframe("report " + dir.string() + " --at 100k --by agent.critic_lr --by agent.critic_lr");
+  ASSERT_EQ(table.exit_status, 0) << table.err;
+  const auto low = table.out.find("sac (critic_lr=1e-05)"), middle = table.out.find("sac (critic_lr=0.0003)"),
+             high = table.out.find("sac (critic_lr=0.001)");
+  ASSERT_NE(low, std::string::npos) << table.out;
+  ASSERT_NE(middle, std::string::npos) << table.out;
+  ASSERT_NE(high, std::string::npos) << table.out;
+  EXPECT_LT(low, middle) << table.out;
+  EXPECT_LT(middle, high) << table.out;
+  EXPECT_EQ(table.out.find("critic_lr=1e-05, "), std::string::npos) << "a key given twice is one key";
+  // Separated by the learning rate, no group mixes batch sizes: no warning.
+  EXPECT_EQ(table.err, "");
+
+  const auto improvement =
+      run_skipframe("report " + dir.string() + " --at 100k --by agent.critic_lr --improvement");
+  ASSERT_EQ(improvement.exit_status, 0) << improvement.err;
+  // The larger value is X: 0.001 > 1e-05, never the other way round.
+  EXPECT_TRUE(std::regex_search(improvement.out, std::regex(R"(\nsac \(critic_lr=0\.001\) > sac \(critic_lr=1e-05\)\s+1\.00 )")))
+      << improvement.out;
+  EXPECT_EQ(improvement.out.find("sac (critic_lr=1e-05) >"), std::string::npos) << improvement.out;
+
+  // By batch size: 256 before 1024; the 256 group pools two learning rates, and the warning says
+  // that one key, batch_size, decides nothing about it: --by agent.critic_lr.
+  const auto by_batch = run_skipframe("report " + dir.string() + " --at 100k --by train.batch_size");
+  ASSERT_EQ(by_batch.exit_status, 0) << by_batch.err;
+  EXPECT_LT(by_batch.out.find("sac (batch_size=256)"), by_batch.out.find("sac (batch_size=1024)")) << by_batch.out;
+  EXPECT_NE(by_batch.err.find("sac (batch_size=256) on cheetah-run pools runs that differ in agent.critic_lr "
+                              "(0.0003, 0.001); `--by agent.critic_lr` separates them"),
+            std::string::npos)
+      << by_batch.err;
+  // Pooled whole: the learning rate fixes the batch size here, so one --by is enough.
+  const auto pooled = run_skipframe("report " + dir.string() + " --at 100k");
+  EXPECT_NE(pooled.err.find("agent.critic_lr (1e-05, 0.0003, 0.001); train.batch_size (256, 1024); `--by "
+                            "agent.critic_lr` separates them"),
+            std::string::npos)
+      << pooled.err;
+  // Where it does not (batch 1024 at 0.001 too), both keys are named.
+  FakeRun crossed = make_run("cheetah-run", "sac", 3, {{0, 0}, {100000, 510}});
+  crossed.extra_toml = "\n[agent]\ncritic_lr = 0.001\n\n[train]\nbatch_size = 1024\n";
+  write_fake_run(dir / "run7", crossed);
+  const auto crossed_pooled = run_skipframe("report " + dir.string() + " --at 100k");
+  EXPECT_NE(crossed_pooled.err.find("`--by agent.critic_lr --by train.batch_size` separates them"), std::string::npos)
+      << crossed_pooled.err;
+  fs::remove_all(dir / "run7");
+
+  EXPECT_EQ(run_skipframe("report " + dir.string() + " --cost --by agent.critic_lr").exit_status, 2)
+      << "the cost table does not group by settings";
+}
+
+TEST(ReportCommand, ProbeWarnsWhereTheRecordedActionsDoNotReplayToZero) {
+  const fs::path dir = testing::fresh_temp_dir("report_probe_unfaithful");
+  for (const std::int64_t seed : {1, 2}) {
+    const fs::path run = dir / fmt::format("s{}", seed);
+    write_fake_run(run, make_run("reacher-easy", "sac_avg", seed, {{0, 0}, {10000, 50}}));
+    std::ofstream train(run / "train.csv");
+    train << "env_step,probe_env_step,probe_recorded_state_error,probe_average_state_error,"
+             "probe_recorded_reward_error,probe_average_reward_error\n"
+          << "10000,10000,0,0.3,2.9,2.8\n";
+  }
+  const auto states = run_skipframe("report " + dir.string() + " --probe --at 10k");
+  ASSERT_EQ(states.exit_status, 0) << states.err;
+  EXPECT_EQ(states.err, "") << "the state errors replay to 0";
+  const auto rewards = run_skipframe("report " + dir.string() + " --probe --at 10k --probe-error reward_error");
+  ASSERT_EQ(rewards.exit_status, 0) << rewards.err;
+  EXPECT_EQ(count_lines(rewards.err), 1) << rewards.err;
+  EXPECT_NE(rewards.err.find("reacher-easy sac_avg: the recorded actions replay to a reward_error of up to 2.9, "
+                             "not 0, so its reward_errors are not the episode's"),
+            std::string::npos)
+      << rewards.err;
+  // An error no run logged is refused rather than shown as a table of dashes.
+  const auto velocity = run_skipframe("report " + dir.string() + " --probe --probe-error velocity_error");
+  EXPECT_EQ(velocity.exit_status, 2);
+  EXPECT_NE(velocity.err.find("--probe-error velocity_error: none of the 1 run groups logged it"), std::string::npos)
+      << velocity.err;
 }
 
 TEST(ReportCommand, IqmOfNormalisedReturnsAcrossTasks) {

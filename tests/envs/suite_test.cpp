@@ -140,11 +140,14 @@ TEST_P(EveryTask, EveryStoredStateReplaysItsStepBitForBit) {
   const auto replay = make_env(GetParam(), pixels(32));
   RandomState actions(8);
   TimeStep step = env->reset(6);
-  int replayed = 0, different = 0, different_rewards = 0;
+  int replayed = 0, different = 0, different_rewards = 0, different_frames = 0;
   for (int i = 0; i < 300 && !step.last(); ++i) {
     const std::vector<double> start = step.physics;
     const std::vector<double> action = uniform_random_action(env->spec(), actions);
-    step = env->step(action, false);
+    // reacher's reward is 0 until the finger touches the target, which random actions may never
+    // do; every 10th step's frame shows the target wherever it is.
+    const bool render = i % 10 == 0;
+    step = env->step(action, render);
     replay->restore_physics(start);
     replay->step_physics(action);
     std::vector<double> reached;
@@ -152,15 +155,12 @@ TEST_P(EveryTask, EveryStoredStateReplaysItsStepBitForBit) {
     ++replayed;
     if (reached != step.physics) ++different;
     if (replay->physics_reward() != step.reward) ++different_rewards;
+    if (render && replay->render() != step.pixels) ++different_frames;
   }
   EXPECT_GE(replayed, 100);
   EXPECT_EQ(different, 0) << "of " << replayed << " steps";
   EXPECT_EQ(different_rewards, 0) << "of " << replayed << " steps";
-  // reacher's reward is 0 until the finger touches the target, which random actions may never do;
-  // the frame shows the target wherever it is.
-  const std::vector<std::uint8_t> recorded = env->render();
-  replay->restore_physics(step.physics);
-  EXPECT_TRUE(replay->render() == recorded) << "the replayed state draws another frame than the recorded one";
+  EXPECT_EQ(different_frames, 0) << "of " << (replayed + 9) / 10 << " frames";
 }
 
 INSTANTIATE_TEST_SUITE_P(Suite, EveryTask, ::testing::ValuesIn(task_names()),
