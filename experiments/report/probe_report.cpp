@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <set>
 
 #include "core/util/config.h"
 #include "core/util/csv_table.h"
@@ -185,15 +186,21 @@ std::string kind_word(const std::string& kind) { return kind.substr(0, kind.find
 std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::vector<std::int64_t>& steps,
                                bool markdown, std::vector<std::string> kinds) {
   for (const std::string& kind : kinds) check_probe_error_kind(kind, "--probe-error");
+  // Which errors some run measured, and whether any logged the d1 view, in one pass over the probes.
   std::vector<std::vector<ProbeRows>> probes(runs.size());
-  bool any_pixels = false, any_d1 = false;
+  std::set<std::string> logged_kinds;
+  bool any_d1 = false;
   for (std::size_t g = 0; g < runs.size(); ++g) {
     for (const SeedCurve& seed : runs[g].seeds) {
       probes[g].push_back(read_probe_rows(seed.source));
       for (const auto& [step, values] : probes[g].back()) {
         for (const auto& [name, value] : values) {
           if (std::isnan(value)) continue;
-          if (name.find("pixel_error") != std::string::npos) any_pixels = true;
+          for (const std::string& kind : probe_error_kinds()) {
+            if (name.size() > kind.size() && name.compare(name.size() - kind.size(), kind.size(), kind) == 0) {
+              logged_kinds.insert(kind);
+            }
+          }
           if (name.rfind("probe_d1_", 0) == 0) any_d1 = true;
         }
       }
@@ -201,18 +208,7 @@ std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::v
   }
   // A kind asked for that no run logged would be a table of dashes.
   for (const std::string& kind : kinds) {
-    bool logged = false;
-    for (const auto& group : probes) {
-      for (const ProbeRows& seed : group) {
-        for (const auto& [step, values] : seed) {
-          for (const auto& [name, value] : values) {
-            logged = logged || (!std::isnan(value) && name.size() > kind.size() &&
-                                name.compare(name.size() - kind.size(), kind.size(), kind) == 0);
-          }
-        }
-      }
-    }
-    if (!logged) {
+    if (logged_kinds.count(kind) == 0) {
       usage_error("--probe-error {}: none of the {} run groups logged it (runs trained before the probe measured it, "
                   "or a state run's pixel error)", kind, runs.size());
     }
@@ -220,7 +216,7 @@ std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::v
   // By default the state error, and the pixel error when some pixel run rendered.
   if (kinds.empty()) {
     kinds = {"state_error"};
-    if (any_pixels) kinds.push_back("pixel_error");
+    if (logged_kinds.count("pixel_error") != 0) kinds.push_back("pixel_error");
   }
   std::vector<std::string> scales(runs.size());
   std::vector<std::string> distinct_scales;

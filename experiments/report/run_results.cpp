@@ -350,13 +350,13 @@ bool changes_learning(const std::string& key, const std::string& obs) {
   return false;
 }
 
-// How runs pooled as seeds of one group differ in settings that change what is learned: "" when they
-// do not, else "agent.critic_lr (0.0001, 0.001); `--by agent.critic_lr` separates them". A key only
-// some runs recorded comes from binaries older than the setting: only the values recorded count.
 struct SettingValueLess {
   bool operator()(const std::string& a, const std::string& b) const { return setting_value_less(a, b); }
 };
 
+// How runs pooled as seeds of one group differ in settings that change what is learned: "" when they
+// do not, else "agent.critic_lr (0.0001, 0.001); `--by agent.critic_lr` separates them". A key only
+// some runs recorded comes from binaries older than the setting: only the values recorded count.
 std::string pooled_differences(const std::vector<const RunResult*>& runs) {
   if (runs.size() < 2) return "";
   std::map<std::string, std::set<std::string, SettingValueLess>> values_of;  // in the order --by lists values
@@ -376,12 +376,8 @@ std::string pooled_differences(const std::vector<const RunResult*>& runs) {
   // learning rates of a preset's override); otherwise each key is named.
   std::map<std::string, std::map<std::string, std::set<std::string>>> others_by_first;
   for (const RunResult* run : runs) {
-    const auto first = run->settings.find(keys.front());
-    for (const std::string& key : keys) {
-      const auto value = run->settings.find(key);
-      others_by_first[first == run->settings.end() ? "unset" : first->second][key].insert(
-          value == run->settings.end() ? "unset" : value->second);
-    }
+    const std::vector<std::string> values = setting_values(*run, keys);
+    for (std::size_t i = 0; i < keys.size(); ++i) others_by_first[values.front()][keys[i]].insert(values[i]);
   }
   bool first_decides = true;
   for (const auto& entry : others_by_first) {
