@@ -13,13 +13,24 @@
 namespace skipframe {
 namespace {
 
+// Orders two groups' --by values as every other table does: by value, key by key.
+bool values_less(const std::vector<std::string>& a, const std::vector<std::string>& b) {
+  return std::lexicographical_compare(a.begin(), a.end(), b.begin(), b.end(), setting_value_less);
+}
+
 // A row: methods X and Y (each with its report --by setting) under the same observation kind and variant.
 struct PairKey {
   std::string x, x_setting, y, y_setting, obs, variant;
+  std::vector<std::string> x_values, y_values;  // the settings' values, which order the rows
   bool operator<(const PairKey& other) const {
-    return std::make_tuple(method_order(x), x, x_setting, method_order(y), y, y_setting, obs, variant) <
-           std::make_tuple(method_order(other.x), other.x, other.x_setting, method_order(other.y), other.y,
-                           other.y_setting, other.obs, other.variant);
+    const auto methods = [](const PairKey& key) { return std::make_tuple(method_order(key.x), key.x); };
+    if (methods(*this) != methods(other)) return methods(*this) < methods(other);
+    if (x_values != other.x_values) return values_less(x_values, other.x_values);
+    const auto rest = [](const PairKey& key) { return std::make_tuple(method_order(key.y), key.y); };
+    if (rest(*this) != rest(other)) return rest(*this) < rest(other);
+    if (y_values != other.y_values) return values_less(y_values, other.y_values);
+    return std::tie(x_setting, y_setting, obs, variant) <
+           std::tie(other.x_setting, other.y_setting, other.obs, other.variant);
   }
 };
 
@@ -68,7 +79,8 @@ std::string improvement_table(const std::vector<CurveGroup>& runs, const std::ve
         return method_a != method_b ? method_a > method_b : setting_less(b, a);
       };
       if (x.reference || y.reference || !same_setting(x, y) || !later(x, y)) continue;
-      pairs[PairKey{x.method, x.setting, y.method, y.setting, x.obs, x.variant}][x.task] = {&x, &y};
+      pairs[PairKey{x.method, x.setting, y.method, y.setting, x.obs, x.variant, x.setting_values, y.setting_values}]
+           [x.task] = {&x, &y};
     }
   }
 

@@ -442,6 +442,13 @@ TEST(ReportCommand, ByValuesSortAsNumbersAndARepeatedKeyCountsOnce) {
   EXPECT_TRUE(std::regex_search(improvement.out, std::regex(R"(\nsac \(critic_lr=0\.001\) > sac \(critic_lr=1e-05\)\s+1\.00 )")))
       << improvement.out;
   EXPECT_EQ(improvement.out.find("sac (critic_lr=1e-05) >"), std::string::npos) << improvement.out;
+  // Rows in the return table's value order, X's value then Y's; ordered as text, "0.001 > 0.0003" came first.
+  const auto first = improvement.out.find("sac (critic_lr=0.0003) > sac (critic_lr=1e-05)"),
+             second = improvement.out.find("sac (critic_lr=0.001) > sac (critic_lr=1e-05)"),
+             third = improvement.out.find("sac (critic_lr=0.001) > sac (critic_lr=0.0003)");
+  ASSERT_NE(third, std::string::npos) << improvement.out;
+  EXPECT_LT(first, second) << improvement.out;
+  EXPECT_LT(second, third) << improvement.out;
 
   // By batch size: 256 before 1024; the 256 group pools two learning rates, and the warning says
   // that one key, batch_size, decides nothing about it: --by agent.critic_lr.
