@@ -5,13 +5,16 @@
 // line per method and variant (fig7-9's variants get their own lines), titled with its description,
 // by default into DIR/<preset>.png.
 // With --probe state_error|position_error|velocity_error|reward_error|pixel_error, the pseudo-action
-// probe's trend instead, D2's candidates and the d1 view's (probe_report.h).
+// probe's trend instead, D2's candidates and the d1 view's (probe_report.h). With --iqm, each
+// method's IQM of normalised return across the tasks against env steps, with its 95% stratified
+// bootstrap interval shaded (iqm_curves.h).
 #include <fmt/format.h>
 
 #include <algorithm>
 
 #include "core/util/env_step_text.h"
 #include "core/util/errors.h"
+#include "experiments/report/iqm_curves.h"
 #include "experiments/report/learning_curve_plot.h"
 #include "experiments/report/reference_curves.h"
 #include "experiments/report/run_results.h"
@@ -34,6 +37,7 @@ struct PlotArgs {
   bool keep_script = false;
   std::string preset;
   std::string probe;  // empty: returns; one of probe_error_kinds(): the probe's trend
+  bool iqm = false;   // one panel: each method's IQM across the tasks
   std::vector<std::string> by;  // settings that separate runs into curves
 };
 
@@ -92,12 +96,29 @@ void run_plot(const PlotArgs& args) {
     // error is 0 where a sparse reward is missed by no candidate, which a log axis cannot show.
     options.log_y = args.probe != "reward_error";
   }
+  int iqm_tasks = 0;
+  if (args.iqm) {
+    IqmCurves curves = iqm_curves(runs);
+    runs = std::move(curves.groups);
+    references.clear();  // a preset's peers' curves are per task and another budget's
+    iqm_tasks = curves.tasks;
+    options.summary = std::move(curves.summary);
+    options.band_note = "95% stratified bootstrap CI of the IQM (none where a task has a single seed)";
+    options.y_label = "IQM of return / task maximum";
+    options.panel_width = 640;  // the one panel, with room for its title's task names
+    options.panel_height = 420;
+  }
   const LearningCurvePlotSummary drawn = plot_learning_curves(runs, references, options);
   const auto panels = [](int count) { return fmt::format("{} panel{}", count, count == 1 ? "" : "s"); };
   if (!args.probe.empty()) {
     // A panel per task and method, a line per candidate in it.
     fmt::print("wrote {} ({}, one per task and method, with {} candidate curves in all, from {} runs)\n",
                options.out.string(), panels(drawn.panels), drawn.curves, loaded.size());
+    return;
+  }
+  if (args.iqm) {
+    fmt::print("wrote {} (the IQM of {} runs over {} task{}, {} curves)\n", options.out.string(), drawn.seeds, iqm_tasks,
+               iqm_tasks == 1 ? "" : "s", drawn.curves);
     return;
   }
   const std::string peers = drawn.reference_curves == 0 ? std::string()
@@ -117,16 +138,22 @@ void add_plot_command(CLI::App& app) {
       ->required();
   command->add_option("--out", args->out,
                       "Output file, .png, .svg or .pdf (required unless --preset)");
-  command->add_option("--probe", args->probe,
+  CLI::Option* probe = command->add_option("--probe", args->probe,
                       "Draw the pseudo-action probe's errors logged in train.csv instead of returns: one panel per "
                       "task and method, one line per candidate (and per candidate of the d1 view: \"idm (D1)\"); "
                       "state_error, position_error, velocity_error, reward_error or pixel_error");
+  command->add_flag("--iqm", args->iqm,
+                    "Draw each method's interquartile mean of normalised return across the tasks against env steps "
+                    "instead, in one panel, shaded with its 95% stratified bootstrap CI (rliable's sample-efficiency "
+                    "curve; report --iqm gives its numbers)")
+      ->excludes(probe);
   command->add_option("--preset", args->preset,
                       "Draw this preset's figure: its runs only, titled with its description (default --out DIR/<preset>.png)");
   // One file per --reference (repeatable, or comma-separated) so that it never swallows the run paths.
   command->add_option("--reference", args->references,
                       "Peer score CSV (drq or DrQ-v2 layout) to overlay on the panels of its tasks; repeatable, or comma-separated")
-      ->allow_extra_args(false);
+      ->allow_extra_args(false)
+      ->excludes("--iqm");
   command->add_option("--by", args->by, kSeparateByHelp)->allow_extra_args(false);
   command->add_option("--title", args->title, "Figure title");
   command->add_option("--max-env-steps", args->max_env_steps,

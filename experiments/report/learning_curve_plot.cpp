@@ -74,7 +74,7 @@ struct Series {
   std::string colour;
   std::string file_name;  // inside the data folder
   std::size_t points = 0;
-  bool band = false;  // a ±1 std band needs two seeds or more
+  bool band = false;  // a ±1 std band needs two seeds or more; a summary's, a point with low < high
 };
 
 struct Panel {
@@ -106,22 +106,29 @@ std::vector<const CurveGroup*> in_legend_order(const std::vector<const CurveGrou
   return ordered;
 }
 
-std::string series_data(const CurveGroup& group, std::int64_t x_max, bool log_y, std::size_t* points) {
-  std::string text = fmt::format("# {} / {}: env step / 1000, mean, mean - std, mean + std, seeds counted\n",
-                                 group.task, group.label);
-  const std::vector<CurveStatistic> curve = mean_curve(group, x_max);
-  for (const CurveStatistic& point : curve) {
+// mean ± 1 std over the group's seeds, the band where it has two seeds or more.
+std::vector<CurvePoint> mean_and_std(const CurveGroup& group, std::int64_t x_max) {
+  std::vector<CurvePoint> points;
+  for (const CurveStatistic& point : mean_curve(group, x_max)) {
     const SeedStatistic& s = point.statistic;
-    // The band's low edge stops at a floor. On a log axis a band reaching 0 or below would vanish: the
-    // floor is a tenth of the mean. The linear axis starts at 0, and gnuplot leaves a point whose low
-    // edge lies below it out of the autoscale, top edge included, which would cut the band off at the
-    // means: the floor is 0.
-    const double band_floor = log_y ? 0.1 * s.mean : 0.0;
-    const double low = std::max(s.mean - s.std, band_floor);
-    text += fmt::format("{} {} {} {} {}\n", static_cast<double>(point.env_step) / 1000.0, s.mean, low,
-                        s.mean + s.std, s.count);
+    points.push_back(CurvePoint{point.env_step, s.mean, s.mean - s.std, s.mean + s.std, s.count});
   }
-  *points = curve.size();
+  return points;
+}
+
+std::string series_data(const CurveGroup& group, const std::vector<CurvePoint>& curve, bool log_y,
+                        const std::string& band_note) {
+  std::string text = fmt::format("# {} / {}: env step / 1000, centre, band low, band high ({}), seeds counted\n",
+                                 group.task, group.label, band_note);
+  for (const CurvePoint& point : curve) {
+    // The band's low edge stops at a floor. On a log axis a band reaching 0 or below would vanish: the
+    // floor is a tenth of the centre. The linear axis starts at 0, and gnuplot leaves a point whose low
+    // edge lies below it out of the autoscale, top edge included, which would cut the band off at the
+    // centres: the floor is 0.
+    const double band_floor = log_y ? 0.1 * point.centre : 0.0;
+    text += fmt::format("{} {} {} {} {}\n", static_cast<double>(point.env_step) / 1000.0, point.centre,
+                        std::max(point.low, band_floor), point.high, point.count);
+  }
   return text;
 }
 
@@ -296,8 +303,12 @@ LearningCurvePlotSummary plot_learning_curves(const std::vector<CurveGroup>& run
     series.group = &group;
     series.colour = colour;
     series.file_name = fmt::format("series_{:02d}.dat", ++series_number);
-    series.band = group.seeds.size() >= 2;
-    write_text(data_dir / series.file_name, series_data(group, x_max, options.log_y, &series.points));
+    const std::vector<CurvePoint> curve = options.summary ? options.summary(group, x_max) : mean_and_std(group, x_max);
+    series.points = curve.size();
+    series.band = options.summary ? std::any_of(curve.begin(), curve.end(),
+                                                [](const CurvePoint& point) { return point.high > point.low; })
+                                  : group.seeds.size() >= 2;
+    write_text(data_dir / series.file_name, series_data(group, curve, options.log_y, options.band_note));
     if (series.points > 0) into->push_back(series);
   };
   for (Panel& panel : panels) {
@@ -322,10 +333,12 @@ LearningCurvePlotSummary plot_learning_curves(const std::vector<CurveGroup>& run
   // The legend: one entry per label drawn, ours in the paper's order, then the peers'.
   std::vector<LegendEntry> legend;
   std::map<std::pair<bool, std::string>, std::set<std::size_t>> seed_counts;  // by (reference, label)
+  std::set<std::pair<bool, std::string>> banded;  // the labels shaded in some panel
   for (const Panel& panel : panels) {
     for (const auto* drawn : {&panel.runs, &panel.references}) {
       for (const Series& s : *drawn) {
         seed_counts[{drawn == &panel.references, s.group->label}].insert(s.group->seeds.size());
+        if (s.band) banded.insert({drawn == &panel.references, s.group->label});
         any_band = any_band || s.band;
       }
     }
@@ -346,7 +359,7 @@ LearningCurvePlotSummary plot_learning_curves(const std::vector<CurveGroup>& run
       entry.text = group->label + " " + seed_count_text(counts);
       entry.colour = reference ? reference_colours.at(group->label) : run_colours.at(group->label);
       entry.reference = reference;
-      entry.band = *counts.rbegin() >= 2;
+      entry.band = banded.count({reference, group->label}) != 0;
       legend.push_back(entry);
     }
   };
@@ -398,7 +411,7 @@ LearningCurvePlotSummary plot_learning_curves(const std::vector<CurveGroup>& run
                   static_cast<int>(std::floor((width - 2 * kPadding + kLegendColumnGap) / column_width))));
   const int legend_rows = (static_cast<int>(legend.size()) + per_row - 1) / per_row;
   std::vector<std::string> notes;
-  if (any_band) notes.push_back("shaded: ±1 std over seeds");
+  if (any_band) notes.push_back("shaded: " + options.band_note);
   if (summary.reference_curves > 0) notes.push_back("dashed: published curves");
   const std::vector<std::string> note_lines =
       wrap_to_width(fmt::format("{}", fmt::join(notes, "; ")), em_of(kNotePoints), width - 2 * kPadding);

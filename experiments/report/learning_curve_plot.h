@@ -15,12 +15,24 @@
 // renders to a temporary name that is renamed over FILE, so a reader never sees half a figure.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "experiments/report/run_results.h"
 
 namespace skipframe {
+
+// One point of a drawn line: its centre and the band around it (low == high where it has none).
+struct CurvePoint {
+  std::int64_t env_step = 0;
+  double centre = 0.0, low = 0.0, high = 0.0;
+  int count = 0;  // the seeds behind it, for the data file
+};
+
+// A group's line up to `x_max` (inclusive). An empty one draws the mean and ±1 std over the group's
+// seeds (mean_curve); plot --iqm draws each label's IQM across tasks (experiments/report/iqm_curves.h).
+using CurveSummary = std::function<std::vector<CurvePoint>(const CurveGroup& group, std::int64_t x_max)>;
 
 struct LearningCurvePlotOptions {
   std::filesystem::path out;      // FILE.png, FILE.svg or FILE.pdf; its folder is created
@@ -29,6 +41,8 @@ struct LearningCurvePlotOptions {
   bool keep_script = false;       // keep FILE.gp and FILE.data/ beside the figure
   std::string y_label = "episode return";  // what the curves are (plot --probe draws errors)
   bool log_y = false;             // a logarithmic y axis (errors spanning decades); values must be > 0
+  CurveSummary summary;           // what a line and its band are; empty: mean ± 1 std over seeds
+  std::string band_note = "±1 std over seeds";  // what the shading is, under the legend
   int panel_width = 460;          // units per panel
   int panel_height = 340;
 };

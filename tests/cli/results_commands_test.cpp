@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -530,6 +531,53 @@ TEST(ReportCommand, IqmOfNormalisedReturnsAcrossTasks) {
   // The bootstrap's generator has a fixed seed: the same table every time.
   EXPECT_EQ(run_skipframe("report " + dir + " --at 100k --iqm").out, result.out);
   EXPECT_EQ(run_skipframe("report " + dir + " --iqm --improvement").exit_status, 2);
+}
+
+TEST(PlotCommand, IqmDrawsEachMethodsIqmAcrossTasksWithReportsInterval) {
+  const std::string dir = write_sweep("plot_iqm");
+  const auto result = run_skipframe("plot " + dir + " --iqm --keep-script --out " + dir + "/iqm.png");
+  ASSERT_EQ(result.exit_status, 0) << result.err;
+  EXPECT_NE(result.out.find("wrote " + dir + "/iqm.png (the IQM of 6 runs over 2 tasks, 2 curves)"), std::string::npos)
+      << result.out;
+  EXPECT_TRUE(fs::exists(dir + "/iqm.png"));
+  // Each line's point at 100k, by the label in its data file's header.
+  std::map<std::string, std::vector<double>> at_100k;
+  for (const auto& entry : fs::directory_iterator(dir + "/iqm.data")) {
+    std::ifstream data(entry.path());
+    std::string header;
+    std::getline(data, header);
+    const std::size_t from = header.find(" / ") + 3;
+    const std::string label = header.substr(from, header.find(':', from) - from);
+    double step = 0, centre = 0, low = 0, high = 0;
+    int seeds = 0;
+    while (data >> step >> centre >> low >> high >> seeds) {
+      if (step == 100) at_100k[label] = {centre, low, high, static_cast<double>(seeds)};
+    }
+  }
+  ASSERT_EQ(at_100k.size(), 2u);
+  // sac: report --iqm's 0.400 (1 seed on cheetah-run: no band).
+  ASSERT_EQ(at_100k.count("sac"), 1u);
+  EXPECT_NEAR(at_100k["sac"][0], 0.4, 1e-9);
+  EXPECT_EQ(at_100k["sac"][1], at_100k["sac"][2]);
+  EXPECT_EQ(at_100k["sac"][3], 4);
+  // sac_idm ran one of the two tasks; its IQM and interval are report --iqm's, to its 3 digits.
+  ASSERT_EQ(at_100k.count("sac_idm (1 of 2 tasks)"), 1u);
+  const auto table = run_skipframe("report " + dir + " --at 100k --iqm");
+  std::smatch numbers;
+  ASSERT_TRUE(std::regex_search(table.out, numbers, std::regex(R"(\nsac_idm\s+1\s+2\s+([0-9.]+) \[([0-9.]+), ([0-9.]+)\])")))
+      << table.out;
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(at_100k["sac_idm (1 of 2 tasks)"][i], std::stod(numbers[i + 1].str()), 5e-4);
+  EXPECT_LT(at_100k["sac_idm (1 of 2 tasks)"][1], at_100k["sac_idm (1 of 2 tasks)"][2]);
+  const std::string script = slurp(dir + "/iqm.gp");
+  EXPECT_NE(script.find("95% stratified bootstrap CI of the IQM"), std::string::npos);
+  EXPECT_NE(script.find("IQM of return"), std::string::npos) << "the y axis says what is drawn";
+  // Peers' per-task curves and the probe's errors are no returns to aggregate.
+  for (const std::string& extra : {std::string(" --probe state_error"), " --reference " + dir + "/peer.csv"}) {
+    const auto refused = run_skipframe("plot " + dir + " --iqm --out " + dir + "/x.png" + extra);
+    EXPECT_EQ(refused.exit_status, 2) << extra;
+    EXPECT_EQ(count_lines(refused.err), 1) << refused.err;
+    EXPECT_NE(refused.err.find("--iqm"), std::string::npos) << refused.err;
+  }
 }
 
 TEST(PlotCommand, TitlesAndLabelsFitTheCanvasForTheLongestNames) {
