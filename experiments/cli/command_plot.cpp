@@ -65,8 +65,11 @@ void run_plot(const PlotArgs& args) {
   if (!args.preset.empty()) {
     const Preset preset = load_preset(args.preset);
     loaded = runs_of_preset(loaded, preset);
-    if (options.title.empty()) options.title = preset.description;
-    if (options.out.empty()) options.out = std::filesystem::path(args.paths.front()) / (preset.name + ".png");
+    if (options.title.empty()) options.title = preset.description + (args.iqm ? " (IQM across its tasks)" : "");
+    // The IQM figure beside the preset's learning curves, not over them.
+    if (options.out.empty()) {
+      options.out = std::filesystem::path(args.paths.front()) / (preset.name + (args.iqm ? "-iqm.png" : ".png"));
+    }
   }
   if (options.out.empty()) usage_error("--out is required (or --preset, which writes DIR/<preset>.png)");
   options.keep_script = args.keep_script;
@@ -117,8 +120,8 @@ void run_plot(const PlotArgs& args) {
     return;
   }
   if (args.iqm) {
-    fmt::print("wrote {} (the IQM of {} runs over {} task{}, {} curves)\n", options.out.string(), drawn.seeds, iqm_tasks,
-               iqm_tasks == 1 ? "" : "s", drawn.curves);
+    fmt::print("wrote {} (the IQM of {} runs over {} task{}, {} curve{})\n", options.out.string(), drawn.seeds,
+               iqm_tasks, iqm_tasks == 1 ? "" : "s", drawn.curves, drawn.curves == 1 ? "" : "s");
     return;
   }
   const std::string peers = drawn.reference_curves == 0 ? std::string()
@@ -148,7 +151,8 @@ void add_plot_command(CLI::App& app) {
                     "curve; report --iqm gives its numbers)")
       ->excludes(probe);
   command->add_option("--preset", args->preset,
-                      "Draw this preset's figure: its runs only, titled with its description (default --out DIR/<preset>.png)");
+                      "Draw this preset's figure: its runs only, titled with its description (default --out "
+                      "DIR/<preset>.png, DIR/<preset>-iqm.png with --iqm)");
   // One file per --reference (repeatable, or comma-separated) so that it never swallows the run paths.
   command->add_option("--reference", args->references,
                       "Peer score CSV (drq or DrQ-v2 layout) to overlay on the panels of its tasks; repeatable, or comma-separated")

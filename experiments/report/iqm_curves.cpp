@@ -2,12 +2,14 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <limits>
 #include <map>
-#include <memory>
 #include <set>
 
+#include "core/util/env_step_text.h"
 #include "core/util/errors.h"
 #include "experiments/report/iqm_report.h"
 #include "experiments/report/score_comparison.h"
@@ -15,63 +17,71 @@
 namespace skipframe {
 
 IqmCurves iqm_curves(const std::vector<CurveGroup>& runs) {
-  std::vector<std::string> tasks;
+  // The groups are copied: the summary reads them after the caller's vector is gone.
+  auto groups = std::make_shared<std::vector<CurveGroup>>();
   for (const CurveGroup& group : runs) {
-    if (!group.reference && std::find(tasks.begin(), tasks.end(), group.task) == tasks.end()) {
-      tasks.push_back(group.task);
-    }
+    if (!group.reference) groups->push_back(group);
   }
-  if (tasks.empty()) usage_error("--iqm: no run to aggregate");
-  std::stable_sort(tasks.begin(), tasks.end(), [](const std::string& a, const std::string& b) {
-    return task_order(a) != task_order(b) ? task_order(a) < task_order(b) : a < b;
-  });
+  if (groups->empty()) usage_error("--iqm: no run to aggregate");
+  std::vector<std::string> tasks;
+  for (const CurveGroup& group : *groups) {
+    if (std::find(tasks.begin(), tasks.end(), group.task) == tasks.end()) tasks.push_back(group.task);
+  }
+  std::stable_sort(tasks.begin(), tasks.end(),
+                   [](const std::string& a, const std::string& b) { return task_order(a) < task_order(b); });
   const std::string panel = fmt::format("IQM across {} task{}: {}", tasks.size(), tasks.size() == 1 ? "" : "s",
                                         fmt::join(tasks, ", "));
 
-  // Each drawn label's groups, one per task: what the summary aggregates.
-  auto members = std::make_shared<std::map<std::string, std::vector<CurveGroup>>>();
-  std::vector<std::string> labels;
-  for (const CurveGroup& group : runs) {
-    if (group.reference) continue;
-    if (members->count(group.label) == 0) labels.push_back(group.label);
-    (*members)[group.label].push_back(group);
-  }
+  auto lines = std::make_shared<std::map<std::string, LabelGroups>>();  // by label
   IqmCurves curves;
   curves.tasks = static_cast<int>(tasks.size());
-  std::map<std::string, std::string> drawn_label;  // group_runs' label -> the legend's
-  for (const std::string& label : labels) {
-    const std::vector<CurveGroup>& groups = members->at(label);
-    CurveGroup line = groups.front();
+  for (const LabelGroups& label : groups_by_label(*groups)) {
+    if (label.groups.size() != tasks.size()) {
+      std::vector<std::string> lacking;
+      for (const std::string& task : tasks) {
+        const bool ran = std::any_of(label.groups.begin(), label.groups.end(),
+                                     [&](const CurveGroup* group) { return group->task == task; });
+        if (!ran) lacking.push_back(task);
+      }
+      spdlog::warn("--iqm: {} has no run of {}, so it is left out: every line is the IQM over the same {} tasks "
+                   "(give only the runs of the tasks it ran to draw it)",
+                   label.label, fmt::join(lacking, ", "), tasks.size());
+      continue;
+    }
+    CurveGroup line = *label.groups.front();
     line.task = panel;
-    line.label = groups.size() == tasks.size() ? label : fmt::format("{} ({} of {} tasks)", label, groups.size(), tasks.size());
     line.seeds.clear();
-    for (const CurveGroup& group : groups) line.seeds.insert(line.seeds.end(), group.seeds.begin(), group.seeds.end());
-    drawn_label[line.label] = label;
+    for (const CurveGroup* group : label.groups) line.seeds.insert(line.seeds.end(), group->seeds.begin(), group->seeds.end());
+    (*lines)[label.label] = label;
     curves.groups.push_back(std::move(line));
   }
-  curves.summary = [members, drawn_label](const CurveGroup& line, std::int64_t x_max) {
-    const std::vector<CurveGroup>& groups = members->at(drawn_label.at(line.label));
+  if (curves.groups.empty()) usage_error("--iqm: no method ran all of the {} tasks given ({})", tasks.size(), fmt::join(tasks, ", "));
+
+  curves.summary = [groups, lines](const CurveGroup& line, std::int64_t x_max) {
+    const LabelGroups& label = lines->at(line.label);
     std::set<std::int64_t> steps;
     for (const SeedCurve& seed : line.seeds) {
       for (const EvalPoint& point : seed.points) {
         if (point.env_step <= x_max) steps.insert(point.env_step);
       }
     }
+    std::map<std::string, double> maxima;
     std::vector<CurvePoint> points;
+    std::int64_t first_left_out = -1;
     for (const std::int64_t step : steps) {
-      std::vector<std::vector<double>> scores;
-      for (const CurveGroup& group : groups) {
-        std::vector<double> values = seed_values_at(group, step);
-        if (values.empty()) break;  // this task has no seed here yet: no IQM over all of them
-        const double maximum = maximum_return(group.task);
-        for (double& value : values) value /= maximum;
-        scores.push_back(std::move(values));
+      const std::vector<std::vector<double>> scores = normalised_scores_at(label.groups, step, maxima);
+      if (scores.size() != label.groups.size()) {  // a task with no seed here yet
+        if (first_left_out < 0 && !scores.empty()) first_left_out = step;
+        continue;
       }
-      if (scores.size() != groups.size()) continue;
       const AggregateEstimate estimate = interquartile_mean_over_tasks(scores);
-      const double low = estimate.has_interval ? estimate.low : estimate.value;
-      const double high = estimate.has_interval ? estimate.high : estimate.value;
-      points.push_back(CurvePoint{step, estimate.value, low, high, estimate.scores});
+      const double none = std::numeric_limits<double>::quiet_NaN();
+      points.push_back(CurvePoint{step, estimate.value, estimate.has_interval ? estimate.low : none,
+                                  estimate.has_interval ? estimate.high : none, estimate.scores});
+    }
+    if (first_left_out >= 0) {
+      spdlog::warn("--iqm: {}'s line leaves out the env steps from {} on where some of its tasks have no seed yet",
+                   line.label, format_env_step(first_left_out));
     }
     return points;
   };

@@ -12,34 +12,7 @@
 #include "experiments/report/score_comparison.h"
 
 namespace skipframe {
-namespace {
 
-// A table row: the groups of one label, one per task.
-struct LabelRow {
-  std::string label;
-  std::string method;
-  std::vector<const CurveGroup*> groups;
-};
-
-std::vector<LabelRow> rows_by_label(const std::vector<CurveGroup>& runs) {
-  std::vector<LabelRow> rows;
-  for (const CurveGroup& group : runs) {
-    if (group.reference) continue;
-    auto found = std::find_if(rows.begin(), rows.end(), [&](const LabelRow& row) { return row.label == group.label; });
-    if (found == rows.end()) {
-      rows.push_back(LabelRow{group.label, group.method, {}});
-      found = rows.end() - 1;
-    }
-    found->groups.push_back(&group);
-  }
-  // The paper's method order, as the other tables; a method's labels in the order group_runs gave them.
-  std::stable_sort(rows.begin(), rows.end(), [](const LabelRow& a, const LabelRow& b) {
-    return std::make_pair(method_order(a.method), a.method) < std::make_pair(method_order(b.method), b.method);
-  });
-  return rows;
-}
-
-}  // namespace
 
 double maximum_return(const std::string& task) {
   const std::vector<std::string> known = task_names();
@@ -47,29 +20,51 @@ double maximum_return(const std::string& task) {
   return static_cast<double>(make_task(task)->info().episode_steps);
 }
 
-std::string iqm_table(const std::vector<CurveGroup>& runs, const std::vector<std::int64_t>& steps, bool markdown) {
-  const std::vector<LabelRow> labels = rows_by_label(runs);
-  std::map<std::string, double> maxima;
-  for (const LabelRow& row : labels) {
-    for (const CurveGroup* group : row.groups) {
-      if (maxima.count(group->task) == 0) maxima[group->task] = maximum_return(group->task);
+std::vector<LabelGroups> groups_by_label(const std::vector<CurveGroup>& runs) {
+  std::vector<LabelGroups> labels;
+  for (const CurveGroup& group : runs) {
+    if (group.reference) continue;
+    auto found = std::find_if(labels.begin(), labels.end(), [&](const LabelGroups& l) { return l.label == group.label; });
+    if (found == labels.end()) {
+      labels.push_back(LabelGroups{group.label, group.method, {}});
+      found = labels.end() - 1;
     }
+    found->groups.push_back(&group);
   }
+  std::stable_sort(labels.begin(), labels.end(), [](const LabelGroups& a, const LabelGroups& b) {
+    return std::make_pair(method_order(a.method), a.method) < std::make_pair(method_order(b.method), b.method);
+  });
+  return labels;
+}
+
+std::vector<std::vector<double>> normalised_scores_at(const std::vector<const CurveGroup*>& groups,
+                                                      std::int64_t env_step, std::map<std::string, double>& maxima) {
+  std::vector<std::vector<double>> tasks;
+  for (const CurveGroup* group : groups) {
+    std::vector<double> scores = seed_values_at(*group, env_step);
+    if (scores.empty()) continue;
+    auto maximum = maxima.find(group->task);
+    if (maximum == maxima.end()) maximum = maxima.emplace(group->task, maximum_return(group->task)).first;
+    for (double& score : scores) score /= maximum->second;
+    tasks.push_back(std::move(scores));
+  }
+  return tasks;
+}
+
+std::string iqm_table(const std::vector<CurveGroup>& runs, const std::vector<std::int64_t>& steps, bool markdown) {
+  const std::vector<LabelGroups> labels = groups_by_label(runs);
+  std::map<std::string, double> maxima;
   const std::vector<std::string> header = {"method", "tasks", "seeds", "IQM [95% CI]"};
   std::vector<ColumnAlign> align(header.size(), ColumnAlign::Right);
   align[0] = ColumnAlign::Left;
   std::string text;
   for (const std::int64_t step : steps) {
     std::vector<std::vector<std::string>> rows;
-    for (const LabelRow& label : labels) {
-      std::vector<std::vector<double>> tasks;
+    for (const LabelGroups& label : labels) {
+      const std::vector<std::vector<double>> tasks = normalised_scores_at(label.groups, step, maxima);
       std::vector<std::string> single_seed_tasks;
       for (const CurveGroup* group : label.groups) {
-        std::vector<double> scores = seed_values_at(*group, step);
-        if (scores.empty()) continue;
-        for (double& score : scores) score /= maxima.at(group->task);
-        if (scores.size() == 1) single_seed_tasks.push_back(group->task);
-        tasks.push_back(std::move(scores));
+        if (seed_values_at(*group, step).size() == 1) single_seed_tasks.push_back(group->task);
       }
       if (tasks.empty()) continue;
       const AggregateEstimate estimate = interquartile_mean_over_tasks(tasks);

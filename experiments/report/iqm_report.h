@@ -11,6 +11,7 @@
 // 250 on reach-duplo; 1000 for a task this build does not know). A row where a task has a single
 // seed has no interval, and says which task.
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,22 @@ namespace skipframe {
 
 // The greatest return an episode of `task` can reach (see above).
 double maximum_return(const std::string& task);
+
+// A label's groups, one per task it ran: a row of report --iqm, a line of plot --iqm.
+struct LabelGroups {
+  std::string label;
+  std::string method;
+  std::vector<const CurveGroup*> groups;
+};
+
+// Our runs' labels (peers' curves left out) in the paper's method order, a method's labels in the
+// order group_runs gave them; the groups point into `runs`.
+std::vector<LabelGroups> groups_by_label(const std::vector<CurveGroup>& runs);
+
+// Each task's seeds at `env_step` (seed_values_at) divided by the task's maximum return, for the
+// groups that have seeds there, in the groups' order; `maxima` caches maximum_return by task.
+std::vector<std::vector<double>> normalised_scores_at(const std::vector<const CurveGroup*>& groups,
+                                                      std::int64_t env_step, std::map<std::string, double>& maxima);
 
 std::string iqm_table(const std::vector<CurveGroup>& runs, const std::vector<std::int64_t>& steps, bool markdown);
 

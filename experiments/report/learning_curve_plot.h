@@ -23,7 +23,8 @@
 
 namespace skipframe {
 
-// One point of a drawn line: its centre and the band around it (low == high where it has none).
+// One point of a drawn line: its centre and the band around it (low and high NaN where it has none,
+// which leaves the band unshaded there).
 struct CurvePoint {
   std::int64_t env_step = 0;
   double centre = 0.0, low = 0.0, high = 0.0;

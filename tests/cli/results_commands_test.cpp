@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -443,7 +444,8 @@ TEST(ReportCommand, ByValuesSortAsNumbersAndARepeatedKeyCountsOnce) {
   EXPECT_TRUE(std::regex_search(improvement.out, std::regex(R"(\nsac \(critic_lr=0\.001\) > sac \(critic_lr=1e-05\)\s+1\.00 )")))
       << improvement.out;
   EXPECT_EQ(improvement.out.find("sac (critic_lr=1e-05) >"), std::string::npos) << improvement.out;
-  // Rows in the return table's value order, X's value then Y's; ordered as text, "0.001 > 0.0003" came first.
+  // Rows in the return table's value order, X's value then Y's; ordered as text, "0.001 > 0.0003"
+  // came before "0.001 > 1e-05".
   const auto first = improvement.out.find("sac (critic_lr=0.0003) > sac (critic_lr=1e-05)"),
              second = improvement.out.find("sac (critic_lr=0.001) > sac (critic_lr=1e-05)"),
              third = improvement.out.find("sac (critic_lr=0.001) > sac (critic_lr=0.0003)");
@@ -533,51 +535,99 @@ TEST(ReportCommand, IqmOfNormalisedReturnsAcrossTasks) {
   EXPECT_EQ(run_skipframe("report " + dir + " --iqm --improvement").exit_status, 2);
 }
 
-TEST(PlotCommand, IqmDrawsEachMethodsIqmAcrossTasksWithReportsInterval) {
-  const std::string dir = write_sweep("plot_iqm");
-  const auto result = run_skipframe("plot " + dir + " --iqm --keep-script --out " + dir + "/iqm.png");
-  ASSERT_EQ(result.exit_status, 0) << result.err;
-  EXPECT_NE(result.out.find("wrote " + dir + "/iqm.png (the IQM of 6 runs over 2 tasks, 2 curves)"), std::string::npos)
-      << result.out;
-  EXPECT_TRUE(fs::exists(dir + "/iqm.png"));
-  // Each line's point at 100k, by the label in its data file's header.
+// Each line's point at 100k of a plot --iqm --keep-script, by the label in its data file's header:
+// centre, band low, band high, seeds counted.
+std::map<std::string, std::vector<double>> iqm_points_at_100k(const fs::path& data_dir) {
   std::map<std::string, std::vector<double>> at_100k;
-  for (const auto& entry : fs::directory_iterator(dir + "/iqm.data")) {
+  for (const auto& entry : fs::directory_iterator(data_dir)) {
     std::ifstream data(entry.path());
-    std::string header;
+    std::string header, line;
     std::getline(data, header);
     const std::size_t from = header.find(" / ") + 3;
     const std::string label = header.substr(from, header.find(':', from) - from);
-    double step = 0, centre = 0, low = 0, high = 0;
-    int seeds = 0;
-    while (data >> step >> centre >> low >> high >> seeds) {
-      if (step == 100) at_100k[label] = {centre, low, high, static_cast<double>(seeds)};
+    while (std::getline(data, line)) {
+      const std::vector<std::string> words = words_of(line);
+      if (words.size() == 5 && words[0] == "100") {
+        at_100k[label] = {std::stod(words[1]), std::stod(words[2]), std::stod(words[3]), std::stod(words[4])};
+      }
     }
   }
+  return at_100k;
+}
+
+TEST(PlotCommand, IqmDrawsEachMethodsIqmAcrossTasksWithReportsInterval) {
+  const fs::path root = testing::fresh_temp_dir("plot_iqm"), dir = root / "main";
+  // sac and sac_idm on both tasks (sac_idm with one cheetah-run seed), sac_avg on cartpole-swingup only.
+  const std::vector<std::tuple<std::string, std::string, int, double>> runs = {
+      {"cartpole-swingup", "sac", 1, 300},   {"cartpole-swingup", "sac", 2, 500},  {"cartpole-swingup", "sac", 3, 700},
+      {"cheetah-run", "sac", 1, 200},        {"cheetah-run", "sac", 2, 400},       {"cartpole-swingup", "sac_idm", 1, 600},
+      {"cartpole-swingup", "sac_idm", 2, 800}, {"cheetah-run", "sac_idm", 1, 100}, {"cartpole-swingup", "sac_avg", 1, 900}};
+  for (const auto& [task, method, seed, value] : runs) {
+    write_fake_run(dir / fmt::format("{}__{}__s{}", task, method, seed),
+                   make_run(task, method, seed, {{0, 0}, {100000, value}}));
+  }
+  const auto result = run_skipframe("plot " + dir.string() + " --iqm --keep-script --out " + (root / "iqm.png").string());
+  ASSERT_EQ(result.exit_status, 0) << result.err;
+  EXPECT_NE(result.out.find("wrote " + (root / "iqm.png").string() + " (the IQM of 8 runs over 2 tasks, 2 curves)"),
+            std::string::npos)
+      << result.out;
+  EXPECT_TRUE(fs::exists(root / "iqm.png"));
+  // A method without a run of every task would be an IQM over other tasks: left out, and said so.
+  EXPECT_NE(result.err.find("--iqm: sac_avg has no run of cheetah-run, so it is left out"), std::string::npos)
+      << result.err;
+  const auto at_100k = iqm_points_at_100k(root / "iqm.data");
   ASSERT_EQ(at_100k.size(), 2u);
-  // sac: report --iqm's 0.400 (1 seed on cheetah-run: no band).
-  ASSERT_EQ(at_100k.count("sac"), 1u);
-  EXPECT_NEAR(at_100k["sac"][0], 0.4, 1e-9);
-  EXPECT_EQ(at_100k["sac"][1], at_100k["sac"][2]);
-  EXPECT_EQ(at_100k["sac"][3], 4);
-  // sac_idm ran one of the two tasks; its IQM and interval are report --iqm's, to its 3 digits.
-  ASSERT_EQ(at_100k.count("sac_idm (1 of 2 tasks)"), 1u);
-  const auto table = run_skipframe("report " + dir + " --at 100k --iqm");
+  // Each line's point is report --iqm's number, to its 3 digits, interval included.
+  const auto table = run_skipframe("report " + dir.string() + " --at 100k --iqm");
+  ASSERT_EQ(table.exit_status, 0) << table.err;
   std::smatch numbers;
-  ASSERT_TRUE(std::regex_search(table.out, numbers, std::regex(R"(\nsac_idm\s+1\s+2\s+([0-9.]+) \[([0-9.]+), ([0-9.]+)\])")))
+  ASSERT_TRUE(std::regex_search(table.out, numbers, std::regex(R"(\nsac\s+2\s+5\s+([0-9.]+) \[([0-9.]+), ([0-9.]+)\])")))
       << table.out;
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(at_100k["sac_idm (1 of 2 tasks)"][i], std::stod(numbers[i + 1].str()), 5e-4);
-  EXPECT_LT(at_100k["sac_idm (1 of 2 tasks)"][1], at_100k["sac_idm (1 of 2 tasks)"][2]);
-  const std::string script = slurp(dir + "/iqm.gp");
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(at_100k.at("sac")[i], std::stod(numbers[i + 1].str()), 5e-4);
+  EXPECT_EQ(at_100k.at("sac")[3], 5);
+  // sac: 0.3, 0.5, 0.7, 0.2, 0.4 less 0.2 and 0.7.
+  EXPECT_NEAR(at_100k.at("sac")[0], 0.4, 1e-9);
+  EXPECT_LT(at_100k.at("sac")[1], at_100k.at("sac")[2]);
+  // sac_idm: one cheetah-run seed, so no interval: report prints none, the plot no band (NaN edges).
+  ASSERT_TRUE(std::regex_search(table.out, numbers, std::regex(R"(\nsac_idm\s+2\s+3\s+([0-9.]+) \(no CI: 1 seed on cheetah-run\))")))
+      << table.out;
+  EXPECT_NEAR(at_100k.at("sac_idm")[0], std::stod(numbers[1].str()), 5e-4);
+  EXPECT_TRUE(std::isnan(at_100k.at("sac_idm")[1])) << at_100k.at("sac_idm")[1];
+  EXPECT_TRUE(std::isnan(at_100k.at("sac_idm")[2]));
+  const std::string script = slurp(root / "iqm.gp");
   EXPECT_NE(script.find("95% stratified bootstrap CI of the IQM"), std::string::npos);
   EXPECT_NE(script.find("IQM of return"), std::string::npos) << "the y axis says what is drawn";
-  // Peers' per-task curves and the probe's errors are no returns to aggregate.
-  for (const std::string& extra : {std::string(" --probe state_error"), " --reference " + dir + "/peer.csv"}) {
-    const auto refused = run_skipframe("plot " + dir + " --iqm --out " + dir + "/x.png" + extra);
-    EXPECT_EQ(refused.exit_status, 2) << extra;
-    EXPECT_EQ(count_lines(refused.err), 1) << refused.err;
+
+  // --by makes each value its own line.
+  write_fake_run(root / "by" / "a", make_run("cartpole-swingup", "sac", 1, {{0, 0}, {100000, 300}}));
+  FakeRun slow = make_run("cartpole-swingup", "sac", 1, {{0, 0}, {100000, 100}});
+  slow.extra_toml = "\n[agent]\ncritic_lr = 0.0001\n";
+  write_fake_run(root / "by" / "b", slow);
+  const auto by = run_skipframe("plot " + (root / "by").string() + " --iqm --by agent.critic_lr --keep-script --out " +
+                                (root / "by.png").string());
+  ASSERT_EQ(by.exit_status, 0) << by.err;
+  const auto by_points = iqm_points_at_100k(root / "by.data");
+  ASSERT_EQ(by_points.size(), 2u) << by.out;
+  EXPECT_NEAR(by_points.at("sac (critic_lr=0.0001)")[0], 0.1, 1e-9);
+
+  // A preset's IQM figure goes beside its learning curves, not over them.
+  const auto preset = run_skipframe("plot " + dir.string() + " --preset paper-lr-states --iqm");
+  ASSERT_EQ(preset.exit_status, 0) << preset.err;
+  EXPECT_TRUE(fs::exists(dir / "paper-lr-states-iqm.png")) << preset.out;
+  EXPECT_FALSE(fs::exists(dir / "paper-lr-states.png"));
+
+  // Peers' per-task curves and the probe's errors are no returns to aggregate; nor is a set of
+  // runs where no method ran every task.
+  write_fake_run(root / "apart" / "a", make_run("cartpole-swingup", "sac", 1, {{0, 0}, {100000, 300}}));
+  write_fake_run(root / "apart" / "b", make_run("cheetah-run", "sac_idm", 1, {{0, 0}, {100000, 300}}));
+  for (const std::string& arguments :
+       {dir.string() + " --probe state_error", dir.string() + " --reference " + (root / "peer.csv").string(),
+        (root / "apart").string()}) {
+    const auto refused = run_skipframe("plot " + arguments + " --iqm --out " + (root / "x.png").string());
+    EXPECT_EQ(refused.exit_status, 2) << arguments;
     EXPECT_NE(refused.err.find("--iqm"), std::string::npos) << refused.err;
   }
+  EXPECT_FALSE(fs::exists(root / "x.png"));
 }
 
 TEST(PlotCommand, TitlesAndLabelsFitTheCanvasForTheLongestNames) {

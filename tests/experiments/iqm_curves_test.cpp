@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/util/errors.h"
+#include "experiments/report/score_comparison.h"
 
 namespace skipframe {
 namespace {
@@ -45,7 +48,7 @@ TEST(IqmCurves, EachStepIsTheIqmOfNormalisedReturnsWithItsBootstrapInterval) {
       // sac_avg: one seed on each task, the reach-duplo one still training at 10k.
       group("cartpole-swingup", "sac_avg", {seed_curve(1, {{10000, 300}, {20000, 500}}, 20000)}),
       group("reach-duplo", "sac_avg", {seed_curve(1, {{10000, 200}}, 10000)}),
-      // sac_idm ran cartpole-swingup only.
+      // sac_idm ran cartpole-swingup only: an IQM over other tasks, so no line.
       group("cartpole-swingup", "sac_idm", {seed_curve(1, {{10000, 900}}, 10000)}),
   };
   CurveGroup peer = group("cartpole-swingup", "DrQ-v2", {seed_curve(1, {{10000, 999}}, 10000)});
@@ -54,7 +57,9 @@ TEST(IqmCurves, EachStepIsTheIqmOfNormalisedReturnsWithItsBootstrapInterval) {
 
   const IqmCurves curves = iqm_curves(runs);
   EXPECT_EQ(curves.tasks, 2);
-  ASSERT_EQ(curves.groups.size(), 3u) << "a peer's curve is no line";
+  ASSERT_EQ(curves.groups.size(), 2u) << "neither a peer's curve nor a method short of a task is a line";
+  EXPECT_EQ(curves.groups[0].label, "sac");
+  EXPECT_EQ(curves.groups[1].label, "sac_avg");
   for (const CurveGroup& line : curves.groups) {
     EXPECT_EQ(line.task.rfind("IQM across 2 tasks: ", 0), 0u) << line.task;
     EXPECT_NE(line.task.find("cartpole-swingup"), std::string::npos);
@@ -80,17 +85,47 @@ TEST(IqmCurves, EachStepIsTheIqmOfNormalisedReturnsWithItsBootstrapInterval) {
   EXPECT_NEAR(points[1].high, 0.9, 1e-12);
   EXPECT_EQ(curves.summary(sac, 10000).size(), 1u) << "x_max ends the line";
 
-  // sac_avg: one seed per task, so no band; at 20k reach-duplo's seed has not got there: no point.
+  // sac_avg: one seed per task, so no band (NaN edges); at 20k reach-duplo's seed has not got there: no point.
   const std::vector<CurvePoint> avg = curves.summary(line_named(curves, "sac_avg"), 20000);
   ASSERT_EQ(avg.size(), 1u);
   EXPECT_NEAR(avg[0].centre, (0.3 + 0.8) / 2, 1e-12);
-  EXPECT_EQ(avg[0].low, avg[0].centre);
-  EXPECT_EQ(avg[0].high, avg[0].centre);
+  EXPECT_TRUE(std::isnan(avg[0].low));
+  EXPECT_TRUE(std::isnan(avg[0].high));
+}
 
-  // A label on fewer tasks says so.
-  const std::vector<CurvePoint> idm = curves.summary(line_named(curves, "sac_idm (1 of 2 tasks)"), 20000);
-  ASSERT_EQ(idm.size(), 1u);
-  EXPECT_NEAR(idm[0].centre, 0.9, 1e-12);
+TEST(IqmCurves, TheBandIsTheBootstrapsPercentilesNotItsRange) {
+  // Six seeds on each of two tasks, 0.1 to 0.6 and 0.1 to 0.9 normalised (IQM 0.41): the 2.5th and
+  // 97.5th percentiles of the redrawn IQMs lie well inside the least and the greatest IQM a redraw
+  // can give (every seed drawn the task's lowest: 0.1; its highest: (3 x 0.6 + 3 x 0.9) / 6 = 0.75).
+  std::vector<SeedCurve> cartpole, cheetah;
+  for (int seed = 1; seed <= 6; ++seed) {
+    cartpole.push_back(seed_curve(seed, {{10000, 100.0 * seed}}, 10000));
+    cheetah.push_back(seed_curve(seed, {{10000, 100.0 + 160.0 * (seed - 1)}}, 10000));
+  }
+  const IqmCurves curves =
+      iqm_curves({group("cartpole-swingup", "sac", cartpole), group("cheetah-run", "sac", cheetah)});
+  const std::vector<CurvePoint> points = curves.summary(curves.groups.at(0), 10000);
+  ASSERT_EQ(points.size(), 1u);
+  std::vector<std::vector<double>> scores(2);
+  for (int seed = 1; seed <= 6; ++seed) {
+    scores[0].push_back(0.1 * seed);
+    scores[1].push_back((100.0 + 160.0 * (seed - 1)) / 1000.0);
+  }
+  const AggregateEstimate expected = interquartile_mean_over_tasks(scores);
+  EXPECT_DOUBLE_EQ(points[0].centre, expected.value);
+  EXPECT_DOUBLE_EQ(points[0].low, expected.low);
+  EXPECT_DOUBLE_EQ(points[0].high, expected.high);
+  EXPECT_NEAR(points[0].centre, 0.41, 1e-12);
+  EXPECT_GT(points[0].low, 0.1 + 0.05);
+  EXPECT_LT(points[0].high, 0.75 - 0.05);
+  EXPECT_LT(points[0].low, points[0].centre);
+  EXPECT_GT(points[0].high, points[0].centre);
+}
+
+TEST(IqmCurves, NoMethodOnEveryTaskIsNothingToDraw) {
+  EXPECT_THROW(iqm_curves({group("cartpole-swingup", "sac", {seed_curve(1, {{10000, 1}}, 10000)}),
+                           group("cheetah-run", "sac_idm", {seed_curve(1, {{10000, 1}}, 10000)})}),
+               UsageError);
 }
 
 TEST(IqmCurves, PeersAloneAreNothingToAggregate) {
