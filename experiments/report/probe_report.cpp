@@ -181,62 +181,6 @@ void warn_of_unfaithful_replays(const std::vector<CurveGroup>& runs, const std::
 // "state" for state_error: the header's short name of a kind.
 std::string kind_word(const std::string& kind) { return kind.substr(0, kind.find('_')); }
 
-// Per seed, `combine`(a, b) at each probe step where both curves have a finite value: a derived
-// column of the transfer table, so that its mean ± std is over the seeds' own differences and ratios.
-CurveGroup combined_curve(const CurveGroup& a, const CurveGroup& b, double (*combine)(double, double)) {
-  CurveGroup curve = a;
-  for (std::size_t k = 0; k < curve.seeds.size(); ++k) {
-    std::map<std::int64_t, double> other;
-    for (const EvalPoint& point : b.seeds[k].points) other[point.env_step] = point.episode_return;
-    std::vector<EvalPoint> points;
-    for (const EvalPoint& point : a.seeds[k].points) {
-      const auto found = other.find(point.env_step);
-      if (found == other.end()) continue;
-      const double value = combine(point.episode_return, found->second);
-      if (std::isfinite(value)) points.push_back({point.env_step, value});
-    }
-    curve.seeds[k].points = std::move(points);
-  }
-  return curve;
-}
-
-// The IDM on D2 against D1, for the groups whose IDM logged the d1 view. A D2 window switches action
-// inside it, so no constant label reproduces it: the best constant action's D2 error is a floor, and
-// the IDM's error above it, set against its D1 error (where the floor is 0), is how well it transfers.
-// The state error only: best is the action that minimises it, not the other kinds.
-std::string transfer_table(const std::vector<CurveGroup>& runs, const std::vector<std::vector<ProbeRows>>& probes,
-                           const std::vector<std::int64_t>& steps, bool markdown) {
-  const std::vector<std::string> header = {"task", "method", "env step", "idm on D1", "idm on D2", "best on D2",
-                                           "idm above best on D2", "above best / D1"};
-  const std::string kind = "state_error";
-  std::vector<std::vector<std::string>> rows;
-  for (std::size_t g = 0; g < runs.size(); ++g) {
-    const CurveGroup d1 = candidate_curve(runs[g], probes[g], "d1_idm", kind);
-    const CurveGroup d2 = candidate_curve(runs[g], probes[g], "idm", kind);
-    const CurveGroup best = candidate_curve(runs[g], probes[g], "best", kind);
-    const CurveGroup above = combined_curve(d2, best, [](double x, double y) { return x - y; });
-    const CurveGroup ratio = combined_curve(above, d1, [](double x, double y) { return x / y; });
-    const bool measured = std::any_of(ratio.seeds.begin(), ratio.seeds.end(),
-                                      [](const SeedCurve& seed) { return !seed.points.empty(); });
-    if (!measured) continue;
-    for (const std::int64_t step : steps) {
-      std::vector<std::string> row = {runs[g].task, runs[g].label, format_env_step(step)};
-      for (const CurveGroup* column : {&d1, &d2, &best, &above, &ratio}) {
-        row.push_back(format_cell(statistic_at(*column, step)));
-      }
-      rows.push_back(row);
-    }
-  }
-  if (rows.empty()) return "";
-  std::vector<ColumnAlign> align(3, ColumnAlign::Left);
-  align.resize(header.size(), ColumnAlign::Right);
-  return "\nThe IDM from D1 to D2: a D2 window switches action inside it, so even the best constant action (best) "
-         "leaves an error there, where on D1 the recorded action leaves none. The IDM's error above best is what a "
-         "better label could remove; against its D1 error it says how well the IDM transfers (each seed's own "
-         "difference and ratio, then mean ± std over seeds; state error):\n\n" +
-         format_table(header, rows, align, markdown ? TableStyle::Markdown : TableStyle::Plain);
-}
-
 }  // namespace
 
 std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::vector<std::int64_t>& steps,
@@ -310,9 +254,6 @@ std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::v
   if (d1_table) {
     text += "\nOn D1 windows (the d1 view: the action held for the window known exactly), the same samples count:\n\n" +
             table(probe_d1_candidate_names(), d1_kinds, "d1_");
-    if (std::find(d1_kinds.begin(), d1_kinds.end(), "state_error") != d1_kinds.end()) {
-      text += transfer_table(runs, probes, steps, markdown);
-    }
   }
   const std::string scale_note =
       scale_column ? "each coordinate scaled by the spread of the recorded end states over the probed samples "

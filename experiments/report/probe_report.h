@@ -27,9 +27,7 @@ ProbeRows read_probe_rows(const std::filesystem::path& run_directory);
 // probe_curves).
 // `kinds` are probe_error_kinds() (empty: state_error, and pixel_error where a pixel run rendered);
 // each kind gets its columns. Where some run logged the d1 view, a second table gives it (every kind
-// but pixel_error: the d1 view renders nothing), and with the state error a third sets each IDM's
-// D2 error above the best constant action's (D2's floor, which D1 does not have) against its D1
-// error, per seed.
+// but pixel_error: the d1 view renders nothing).
 std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::vector<std::int64_t>& steps,
                                bool markdown, std::vector<std::string> kinds = {});
 

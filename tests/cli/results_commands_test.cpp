@@ -508,42 +508,6 @@ TEST(ReportCommand, ProbeWarnsWhereTheRecordedActionsDoNotReplayToZero) {
       << velocity.err;
 }
 
-TEST(ReportCommand, ProbeSetsTheIdmsErrorAboveTheBestConstantActionOnD2AgainstItsD1Error) {
-  const fs::path dir = testing::fresh_temp_dir("report_probe_transfer");
-  // sac_avg_aux's IDM: seed 1 0.3 on D2 where the best constant action reaches 0.2, 0.1 on D1 (0.1
-  // above best, 1.0 of its D1 error); seed 2 0.5 against 0.1, and 0.2 on D1 (0.4, 2.0).
-  const std::vector<std::tuple<int, double, double, double>> seeds = {{1, 0.3, 0.2, 0.1}, {2, 0.5, 0.1, 0.2}};
-  for (const auto& [seed, idm, best, d1_idm] : seeds) {
-    const fs::path run = dir / fmt::format("aux_s{}", seed);
-    write_fake_run(run, make_run("cheetah-run", "sac_avg_aux", seed, {{0, 0}, {10000, 50}}));
-    std::ofstream train(run / "train.csv");
-    train << "env_step,probe_env_step,probe_recorded_state_error,probe_idm_state_error,probe_best_state_error,"
-             "probe_d1_recorded_state_error,probe_d1_idm_state_error,probe_recorded_reward_error,"
-             "probe_idm_reward_error,probe_d1_idm_reward_error\n"
-          << fmt::format("5000,nan,nan,nan,nan,nan,nan,nan,nan,nan\n10000,10000,0,{},{},0,{},0,0.7,0.6\n", idm, best,
-                         d1_idm);
-  }
-  // A method without an IDM has no row there.
-  write_fake_run(dir / "avg_s1", make_run("cheetah-run", "sac_avg", 1, {{0, 0}, {10000, 50}}));
-  std::ofstream(dir / "avg_s1" / "train.csv")
-      << "env_step,probe_env_step,probe_recorded_state_error,probe_best_state_error\n10000,10000,0,0.1\n";
-  const auto result = run_skipframe("report " + dir.string() + " --probe --at 10k");
-  ASSERT_EQ(result.exit_status, 0) << result.err;
-  const std::size_t table = result.out.find("The IDM from D1 to D2");
-  ASSERT_NE(table, std::string::npos) << result.out;
-  const std::string transfer = result.out.substr(table);
-  EXPECT_TRUE(std::regex_search(
-      transfer, std::regex(R"(\ncheetah-run\s+sac_avg_aux\s+10k\s+0\.15 ± 0\.05 \(2\)\s+0\.4 ± 0\.1 \(2\)\s+)"
-                           R"(0\.15 ± 0\.05 \(2\)\s+0\.25 ± 0\.15 \(2\)\s+1\.5 ± 0\.5 \(2\)\n)")))
-      << transfer;
-  EXPECT_EQ(transfer.find("sac_avg "), std::string::npos) << transfer;
-  // Best minimises the state error, so the table is the state error's alone.
-  const auto rewards = run_skipframe("report " + dir.string() + " --probe --at 10k --probe-error reward_error");
-  ASSERT_EQ(rewards.exit_status, 0) << rewards.err;
-  EXPECT_NE(rewards.out.find("On D1 windows"), std::string::npos) << rewards.out;
-  EXPECT_EQ(rewards.out.find("The IDM from D1 to D2"), std::string::npos) << rewards.out;
-}
-
 TEST(ReportCommand, IqmOfNormalisedReturnsAcrossTasks) {
   const std::string dir = write_sweep("report_iqm");
   const auto result = run_skipframe("report " + dir + " --at 100k --iqm");
