@@ -107,7 +107,9 @@ class ViewScorer {
         velocities_error_(candidates, 0.0),
         rewards_error_(candidates, 0.0),
         pixel_totals_(candidates, 0.0),
-        worst_(candidates) {
+        worst_(candidates),
+        kept_reached_(candidates, std::vector<std::vector<double>>(frames.size())),
+        kept_action_(candidates, std::vector<std::vector<double>>(frames.size())) {
     const EnvSpec& spec = env.spec();
     qpos_ = spec.physics_qpos_dim;
     qvel_ = spec.physics_qvel_dim;
@@ -126,6 +128,8 @@ class ViewScorer {
     start_.assign(start_state, start_state + store_.options().physics_state_dim);
     double reward = 0.0;
     replay_window(env_, start_, sequence, reached_, &reward);
+    kept_reached_[c][i] = reached_;
+    kept_action_[c][i] = sequence.front();
     const SquaredWindowError squared = squared_window_error(reached_, target(i), scale_.data(), qpos_, qvel_);
     const double error = std::sqrt(squared.total / (qpos_ + qvel_));
     errors_[c][i] = error;
@@ -156,6 +160,43 @@ class ViewScorer {
     }
   }
 
+  // The mean over samples of the root mean square over the qpos and qvel coordinates of (the state
+  // candidate a reached - the state b reached) / scale.
+  double reached_distance(std::size_t a, std::size_t b, const std::vector<double>& scale) const {
+    double total = 0.0;
+    for (std::size_t i = 0; i < frames_.size(); ++i) {
+      const SquaredWindowError squared =
+          squared_window_error(kept_reached_[a][i], kept_reached_[b][i].data() + 1, scale.data(), qpos_, qvel_);
+      total += std::sqrt(squared.total / (qpos_ + qvel_));
+    }
+    return total / static_cast<double>(frames_.size());
+  }
+
+  // Candidate c's mean state error with each coordinate in units of `scale` (another view's).
+  double state_error_in(std::size_t c, const std::vector<double>& scale) const {
+    double total = 0.0;
+    for (std::size_t i = 0; i < frames_.size(); ++i) {
+      const SquaredWindowError squared =
+          squared_window_error(kept_reached_[c][i], target(static_cast<int>(i)), scale.data(), qpos_, qvel_);
+      total += std::sqrt(squared.total / (qpos_ + qvel_));
+    }
+    return total / static_cast<double>(frames_.size());
+  }
+
+  // The mean over samples of the root mean square over action dimensions of (a's first action -
+  // b's): of two constant labels, how far apart they are.
+  double action_distance(std::size_t a, std::size_t b) const {
+    double total = 0.0;
+    for (std::size_t i = 0; i < frames_.size(); ++i) {
+      const std::vector<double>& x = kept_action_[a][i];
+      const std::vector<double>& y = kept_action_[b][i];
+      double squared = 0.0;
+      for (std::size_t d = 0; d < x.size(); ++d) squared += (x[d] - y[d]) * (x[d] - y[d]);
+      total += std::sqrt(squared / static_cast<double>(x.size()));
+    }
+    return total / static_cast<double>(frames_.size());
+  }
+
   CandidateError result(std::size_t c) const {
     const double n = static_cast<double>(frames_.size());
     CandidateError error;
@@ -184,6 +225,8 @@ class ViewScorer {
   std::vector<std::vector<double>> errors_;
   std::vector<double> positions_error_, velocities_error_, rewards_error_, pixel_totals_;
   std::vector<WorstSample> worst_;
+  std::vector<std::vector<std::vector<double>>> kept_reached_;  // [candidate][sample]: the full state reached
+  std::vector<std::vector<std::vector<double>>> kept_action_;   // [candidate][sample]: the sequence's first action
   std::vector<double> start_, reached_;
   std::vector<std::uint8_t> frame_;
 };
@@ -232,9 +275,12 @@ std::vector<std::string> labelled(const std::vector<LabelSource>& sources) {
   return names;
 }
 
-// The d1 view: D1 windows hold one action for their K steps (fewer at a time limit).
+// The d1 view: D1 windows hold one action for their K steps (fewer at a time limit). Each label's
+// D1 half of its transfer (LabelTransfer) goes into `transfer`, its state error in `d2_scale`.
 std::map<std::string, CandidateError> probe_d1(ReplayStore& store, PhysicsReplay& env, Agent& agent,
-                                               const ProbeOptions& options, std::mt19937_64& generator) {
+                                               const ProbeOptions& options, std::mt19937_64& generator,
+                                               const std::vector<double>& d2_scale,
+                                               std::map<std::string, LabelTransfer>& transfer) {
   const EnvSpec& spec = env.spec();
   const int a = store.options().action_dim;
   const int n = options.samples;
@@ -265,6 +311,10 @@ std::map<std::string, CandidateError> probe_d1(ReplayStore& store, PhysicsReplay
   }
   std::map<std::string, CandidateError> result;
   for (std::size_t c = 0; c < names.size(); ++c) result[names[c]] = scorer.result(c);
+  for (std::size_t c = 1; c + 1 < names.size(); ++c) {  // the labels, between recorded and random
+    transfer[names[c]].d1_state_error = scorer.state_error_in(c, d2_scale);
+    transfer[names[c]].d1_action_error = scorer.action_distance(c, 0);
+  }
   return result;
 }
 
@@ -440,7 +490,21 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, PhysicsReplay& env, Agent& 
   result.action_repeat = k;
   result.env_steps = store.env_steps_added();
   for (std::size_t c = 0; c < names.size(); ++c) result.candidates[names[c]] = scorer.result(c);
-  if (options.include_d1 && store.d1_size() > 0) result.d1_candidates = probe_d1(store, env, agent, options, generator);
+  if (options.include_d1 && store.d1_size() > 0) {
+    std::map<std::string, LabelTransfer> transfer;
+    result.d1_candidates = probe_d1(store, env, agent, options, generator, samples.scale, transfer);
+    // The D2 half needs best, the floor's stand-in, beside the label.
+    const auto best = std::find(names.begin(), names.end(), "best");
+    for (auto& [name, label] : transfer) {
+      const auto found = std::find(names.begin(), names.end(), name);
+      if (best == names.end() || found == names.end()) continue;
+      const auto c = static_cast<std::size_t>(found - names.begin());
+      const auto b = static_cast<std::size_t>(best - names.begin());
+      label.d2_state_from_best = scorer.reached_distance(c, b, samples.scale);
+      label.d2_action_from_best = scorer.action_distance(c, b);
+      result.transfer[name] = label;
+    }
+  }
   return result;
 }
 
@@ -453,6 +517,13 @@ nlohmann::json probe_json(const ProbeResult& result) {
   json["env_steps"] = result.env_steps;
   json["candidates"] = candidates_json(result.candidates, probe_candidate_names());
   json["d1"] = result.d1_candidates.empty() ? nlohmann::json() : candidates_json(result.d1_candidates, probe_d1_candidate_names());
+  json["transfer"] = nlohmann::json();
+  for (const auto& [name, label] : result.transfer) {
+    json["transfer"][name] = {{"d1_state_error", label.d1_state_error},
+                              {"d2_state_from_best", label.d2_state_from_best},
+                              {"d1_action_error", label.d1_action_error},
+                              {"d2_action_from_best", label.d2_action_from_best}};
+  }
   return json;
 }
 

@@ -98,6 +98,19 @@ struct CandidateError {
   std::optional<double> pixel_error;  // absent when nothing was rendered
 };
 
+// How well a label that also labels D1 (an IDM) transfers from D1 to D2, every state in the D2
+// view's scale. On D1 the recorded action is the exact constant label, so the label's error there
+// is its distance from the right answer. On D2 no constant label is exact (the window switches
+// action inside it), so its error holds a floor; best stands in for the best constant label, and
+// the label's distance from best's outcome is the comparable part: to first order its error
+// squared is best's squared plus this distance squared, so their difference understates it.
+struct LabelTransfer {
+  double d1_state_error = 0.0;       // D1: mean RMS of (reached - recorded end state) / D2's scale
+  double d2_state_from_best = 0.0;   // D2: mean RMS of (reached - the state best's action reached) / scale
+  double d1_action_error = 0.0;      // D1: mean RMS over action dimensions of (label - recorded action)
+  double d2_action_from_best = 0.0;  // D2: mean RMS over action dimensions of (label - best's action)
+};
+
 struct ProbeResult {
   int samples = 0;
   ProbeScale scale = ProbeScale::Samples;
@@ -110,6 +123,8 @@ struct ProbeResult {
   // batches, random; the same samples count, drawn from D1. worst.d2_position is then a D1
   // position and worst.offset 0.
   std::map<std::string, CandidateError> d1_candidates;
+  // By label, for each label scored in both views, when best and the d1 view were probed.
+  std::map<std::string, LabelTransfer> transfer;
 };
 
 // The seed of the trainer's probe at `env_steps` of a run seeded `run_seed`: a stream of its own,
@@ -136,7 +151,8 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, PhysicsReplay& env, Agent& 
 // "candidates": {"recorded": {"state_error": mean, "median_state_error": m, "position_error": p,
 // "velocity_error": v, "reward_error": r, "worst": {"state_error", "d2_position", "env_step", "offset",
 // "coordinate", "deviation", "scale"}, "pixel_error": y or null}, ..., "idm": {...} or null},
-// "d1": {"recorded": {...}, "idm": {...} or null, "random": {...}} or null}
+// "d1": {"recorded": {...}, "idm": {...} or null, "random": {...}} or null,
+// "transfer": {"idm": {"d1_state_error", "d2_state_from_best", "d1_action_error", "d2_action_from_best"}} or null}
 nlohmann::json probe_json(const ProbeResult& result);
 
 }  // namespace skipframe

@@ -59,6 +59,30 @@ TEST(ProbeCommand, SacIdmRunGivesEveryCandidate) {
   // The searched constant starts from the average and keeps only improvements.
   EXPECT_LE(candidates["best"]["state_error"].get<double>(), candidates["average"]["state_error"].get<double>());
   EXPECT_GT(candidates["random"]["state_error"].get<double>(), candidates["recorded"]["state_error"].get<double>());
+  // The IDM from D1 to D2. Per sample, the distance between idm's and best's reached states is at
+  // most the sum of their errors against the recorded end state and at least their difference (the
+  // triangle inequality, in one scale), and so are the means.
+  ASSERT_TRUE(report["transfer"].is_object()) << report.dump(2);
+  const auto& transfer = report["transfer"]["idm"];
+  const double idm_error = candidates["idm"]["state_error"].get<double>();
+  const double best_error = candidates["best"]["state_error"].get<double>();
+  const double from_best = transfer["d2_state_from_best"].get<double>();
+  EXPECT_LE(from_best, idm_error + best_error + 1e-12);
+  EXPECT_GE(from_best, std::abs(idm_error - best_error) - 1e-12);
+  for (const char* field : {"d1_state_error", "d2_state_from_best", "d1_action_error", "d2_action_from_best"}) {
+    EXPECT_GT(transfer[field].get<double>(), 0.0) << field;
+    EXPECT_TRUE(std::isfinite(transfer[field].get<double>())) << field;
+  }
+  // An action is in [-1, 1]: two of them are at most 2 apart.
+  EXPECT_LE(transfer["d1_action_error"].get<double>(), 2.0);
+  EXPECT_LE(transfer["d2_action_from_best"].get<double>(), 2.0);
+  const auto text = run_skipframe("probe --run " + dir + " --samples 64");
+  ASSERT_EQ(text.exit_status, 0) << text.err;
+  EXPECT_NE(text.out.find("idm from D1 to D2 (states in D2's scale): on D1 "), std::string::npos) << text.out;
+  // Without best there is no floor to measure D2 against.
+  const auto no_best = run_skipframe("probe --run " + dir + " --samples 64 --no-best --json");
+  ASSERT_EQ(no_best.exit_status, 0) << no_best.err;
+  EXPECT_TRUE(nlohmann::json::parse(no_best.out)["transfer"].is_null()) << no_best.out;
 
   // report --probe: the trainer's probe at its final evaluation (env step 600), one seed; a step
   // the run has not reached has no value.

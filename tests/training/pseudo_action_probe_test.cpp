@@ -104,6 +104,7 @@ TEST(PseudoActionProbe, HeldActionsGiveZeroErrorForRecordedHoldAndAverage) {
   EXPECT_EQ(result.samples, 200);
   EXPECT_EQ(result.action_repeat, k);
   EXPECT_EQ(result.candidates.count("idm"), 0u);
+  EXPECT_TRUE(result.transfer.empty()) << "no label is scored on both D1 and D2 without an IDM";
   EXPECT_EQ(result.candidates.at("recorded").state_error, 0.0);
   EXPECT_EQ(result.candidates.at("hold").state_error, 0.0);
   EXPECT_LT(result.candidates.at("average").state_error, 1e-9);  // w a + (1 - w) a rounds
