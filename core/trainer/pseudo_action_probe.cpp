@@ -91,9 +91,11 @@ std::vector<double> coordinate_scales(const std::vector<const double*>& states, 
 // from the samples' start states and compared with their recorded end states.
 class ViewScorer {
  public:
+  // `kept`: the candidates whose reached states and actions are kept for the transfer measures
+  // (reached_distance, state_error_in, action_distance); empty for none.
   ViewScorer(PhysicsReplay& env, const ReplayStore& store, const TransitionBatch& batch,
              const std::vector<std::pair<std::int64_t, std::int64_t>>& frames, const std::vector<std::int64_t>& positions,
-             std::vector<double> scale, std::size_t candidates, int rendered)
+             std::vector<double> scale, std::size_t candidates, int rendered, std::vector<bool> kept = {})
       : env_(env),
         store_(store),
         batch_(batch),
@@ -108,8 +110,15 @@ class ViewScorer {
         rewards_error_(candidates, 0.0),
         pixel_totals_(candidates, 0.0),
         worst_(candidates),
-        kept_reached_(candidates, std::vector<std::vector<double>>(frames.size())),
-        kept_action_(candidates, std::vector<std::vector<double>>(frames.size())) {
+        kept_(std::move(kept)),
+        kept_reached_(candidates),
+        kept_action_(candidates) {
+    kept_.resize(candidates, false);
+    for (std::size_t c = 0; c < candidates; ++c) {
+      if (!kept_[c]) continue;
+      kept_reached_[c].resize(frames.size());
+      kept_action_[c].resize(frames.size());
+    }
     const EnvSpec& spec = env.spec();
     qpos_ = spec.physics_qpos_dim;
     qvel_ = spec.physics_qvel_dim;
@@ -128,8 +137,10 @@ class ViewScorer {
     start_.assign(start_state, start_state + store_.options().physics_state_dim);
     double reward = 0.0;
     replay_window(env_, start_, sequence, reached_, &reward);
-    kept_reached_[c][i] = reached_;
-    kept_action_[c][i] = sequence.front();
+    if (kept_[c] && !sequence.empty()) {
+      kept_reached_[c][i] = reached_;
+      kept_action_[c][i] = sequence.front();
+    }
     const SquaredWindowError squared = squared_window_error(reached_, target(i), scale_.data(), qpos_, qvel_);
     const double error = std::sqrt(squared.total / (qpos_ + qvel_));
     errors_[c][i] = error;
@@ -225,6 +236,7 @@ class ViewScorer {
   std::vector<std::vector<double>> errors_;
   std::vector<double> positions_error_, velocities_error_, rewards_error_, pixel_totals_;
   std::vector<WorstSample> worst_;
+  std::vector<bool> kept_;
   std::vector<std::vector<std::vector<double>>> kept_reached_;  // [candidate][sample]: the full state reached
   std::vector<std::vector<std::vector<double>>> kept_action_;   // [candidate][sample]: the sequence's first action
   std::vector<double> start_, reached_;
@@ -280,7 +292,7 @@ std::vector<std::string> labelled(const std::vector<LabelSource>& sources) {
 std::map<std::string, CandidateError> probe_d1(ReplayStore& store, PhysicsReplay& env, Agent& agent,
                                                const ProbeOptions& options, std::mt19937_64& generator,
                                                const std::vector<double>& d2_scale,
-                                               std::map<std::string, LabelTransfer>& transfer) {
+                                               std::map<std::string, LabelTransfer>* transfer) {
   const EnvSpec& spec = env.spec();
   const int a = store.options().action_dim;
   const int n = options.samples;
@@ -297,7 +309,10 @@ std::map<std::string, CandidateError> probe_d1(ReplayStore& store, PhysicsReplay
   std::vector<std::string> names = {"recorded"};
   for (const std::string& name : labelled(sources)) names.push_back(name);
   names.push_back("random");
-  ViewScorer scorer(env, store, samples.batch, samples.frames, samples.positions, samples.scale, names.size(), 0);
+  // With a transfer to measure: recorded and the labels (random is the last).
+  std::vector<bool> kept(names.size(), transfer != nullptr);
+  kept.back() = false;
+  ViewScorer scorer(env, store, samples.batch, samples.frames, samples.positions, samples.scale, names.size(), 0, kept);
   for (int i = 0; i < n; ++i) {
     // Frames are stored at every env step: the id difference is the window's steps.
     const int steps = static_cast<int>(samples.frames[i].second - samples.frames[i].first);
@@ -311,9 +326,9 @@ std::map<std::string, CandidateError> probe_d1(ReplayStore& store, PhysicsReplay
   }
   std::map<std::string, CandidateError> result;
   for (std::size_t c = 0; c < names.size(); ++c) result[names[c]] = scorer.result(c);
-  for (std::size_t c = 1; c + 1 < names.size(); ++c) {  // the labels, between recorded and random
-    transfer[names[c]].d1_state_error = scorer.state_error_in(c, d2_scale);
-    transfer[names[c]].d1_action_error = scorer.action_distance(c, 0);
+  for (std::size_t c = 1; transfer != nullptr && c + 1 < names.size(); ++c) {  // the labels, between recorded and random
+    (*transfer)[names[c]].d1_state_error = scorer.state_error_in(c, d2_scale);
+    (*transfer)[names[c]].d1_action_error = scorer.action_distance(c, 0);
   }
   return result;
 }
@@ -450,7 +465,16 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, PhysicsReplay& env, Agent& 
     names.push_back(name);
   }
 
-  ViewScorer scorer(env, store, batch, samples.frames, samples.positions, samples.scale, names.size(), rendered);
+  // A label's transfer needs best and the d1 view: keep best's and the d1 view's labels' outcomes.
+  const bool transfer_measured = options.include_best && options.include_d1 && store.d1_size() > 0;
+  const std::vector<std::string> d1_names = probe_d1_candidate_names();
+  std::vector<bool> kept(names.size(), false);
+  for (std::size_t c = 0; c < names.size() && transfer_measured; ++c) {
+    const bool d1_label = names[c] != "recorded" && names[c] != "random" &&
+                          std::find(d1_names.begin(), d1_names.end(), names[c]) != d1_names.end();
+    kept[c] = names[c] == "best" || d1_label;
+  }
+  ViewScorer scorer(env, store, batch, samples.frames, samples.positions, samples.scale, names.size(), rendered, kept);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int i = 0; i < n; ++i) {
     const std::vector<double> first_action = row_of(batch.window_first_actions, i, a);
@@ -492,7 +516,8 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, PhysicsReplay& env, Agent& 
   for (std::size_t c = 0; c < names.size(); ++c) result.candidates[names[c]] = scorer.result(c);
   if (options.include_d1 && store.d1_size() > 0) {
     std::map<std::string, LabelTransfer> transfer;
-    result.d1_candidates = probe_d1(store, env, agent, options, generator, samples.scale, transfer);
+    result.d1_candidates =
+        probe_d1(store, env, agent, options, generator, samples.scale, transfer_measured ? &transfer : nullptr);
     // The D2 half needs best, the floor's stand-in, beside the label.
     const auto best = std::find(names.begin(), names.end(), "best");
     for (auto& [name, label] : transfer) {

@@ -285,7 +285,7 @@ void run_probe_command(const ProbeArgs& args) {
   fmt::print("{}", format_table(header, rows, align, TableStyle::Plain));
   for (const auto& [name, label] : result.transfer) {
     fmt::print("{} from D1 to D2 (states in D2's scale): on D1 {:.4g} from the recorded action's end state, on D2 {:.4g} "
-               "from best's (whose own error is the floor, {:.4g}); its action {:.4g} from the recorded one on D1, "
+               "from best's (whose own error, {:.4g}, bounds the floor from above); its action {:.4g} from the recorded one on D1, "
                "{:.4g} from best's on D2\n",
                name, label.d1_state_error, label.d2_state_from_best, result.candidates.at("best").state_error,
                label.d1_action_error, label.d2_action_from_best);

@@ -69,6 +69,10 @@ TEST(ProbeCommand, SacIdmRunGivesEveryCandidate) {
   const double from_best = transfer["d2_state_from_best"].get<double>();
   EXPECT_LE(from_best, idm_error + best_error + 1e-12);
   EXPECT_GE(from_best, std::abs(idm_error - best_error) - 1e-12);
+  // Measured from best's end state, not the recorded one's (that would give idm's own error back).
+  EXPECT_GT(std::abs(from_best - idm_error), 1e-9);
+  // On D1 in D2's scale, not the d1 view's own (the two views' samples spread differently).
+  EXPECT_GT(std::abs(transfer["d1_state_error"].get<double>() - report["d1"]["idm"]["state_error"].get<double>()), 1e-9);
   for (const char* field : {"d1_state_error", "d2_state_from_best", "d1_action_error", "d2_action_from_best"}) {
     EXPECT_GT(transfer[field].get<double>(), 0.0) << field;
     EXPECT_TRUE(std::isfinite(transfer[field].get<double>())) << field;
