@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <limits>
 #include <map>
-#include <set>
 
 #include "core/util/env_step_text.h"
 #include "core/util/errors.h"
@@ -59,16 +58,10 @@ IqmCurves iqm_curves(const std::vector<CurveGroup>& runs) {
 
   curves.summary = [groups, lines](const CurveGroup& line, std::int64_t x_max) {
     const LabelGroups& label = lines->at(line.label);
-    std::set<std::int64_t> steps;
-    for (const SeedCurve& seed : line.seeds) {
-      for (const EvalPoint& point : seed.points) {
-        if (point.env_step <= x_max) steps.insert(point.env_step);
-      }
-    }
     std::map<std::string, double> maxima;
     std::vector<CurvePoint> points;
     std::int64_t first_left_out = -1;
-    for (const std::int64_t step : steps) {
+    for (const std::int64_t step : evaluation_steps(line, x_max)) {  // the seeds of all its tasks
       const std::vector<std::vector<double>> scores = normalised_scores_at(label.groups, step, maxima);
       if (scores.size() != label.groups.size()) {  // a task with no seed here yet
         if (first_left_out < 0 && !scores.empty()) first_left_out = step;

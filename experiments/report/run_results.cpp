@@ -525,15 +525,19 @@ SeedStatistic final_statistic(const CurveGroup& group) {
   return statistic_of(values, static_cast<int>(group.seeds.size()));
 }
 
-std::vector<CurveStatistic> mean_curve(const CurveGroup& group, std::int64_t max_env_step) {
+std::set<std::int64_t> evaluation_steps(const CurveGroup& group, std::int64_t max_env_step) {
   std::set<std::int64_t> steps;
   for (const SeedCurve& seed : group.seeds) {
     for (const EvalPoint& point : seed.points) {
       if (point.env_step <= max_env_step) steps.insert(point.env_step);
     }
   }
+  return steps;
+}
+
+std::vector<CurveStatistic> mean_curve(const CurveGroup& group, std::int64_t max_env_step) {
   std::vector<CurveStatistic> curve;
-  for (std::int64_t step : steps) {
+  for (std::int64_t step : evaluation_steps(group, max_env_step)) {
     const SeedStatistic statistic = statistic_at(group, step);
     if (statistic.count > 0) curve.push_back(CurveStatistic{step, statistic});
   }

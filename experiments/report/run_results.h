@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -146,6 +147,9 @@ SeedStatistic statistic_at(const CurveGroup& group, std::int64_t env_step);
 
 // Each seed's last evaluation, whatever step it reached; seeds with no evaluation yet are left out.
 SeedStatistic final_statistic(const CurveGroup& group);
+
+// The env steps where some seed of `group` evaluated, up to `max_env_step` (inclusive).
+std::set<std::int64_t> evaluation_steps(const CurveGroup& group, std::int64_t max_env_step);
 
 // statistic_at at every step where some seed evaluated, up to `max_env_step` (inclusive); steps
 // where no seed contributes are omitted.
