@@ -98,7 +98,13 @@ void ReplayStore::save(const std::filesystem::path& path) const {
   out.commit();
 }
 
-void ReplayStore::load(const std::filesystem::path& path) {
+void ReplayStore::load(const std::filesystem::path& path) { load_file(path, {}); }
+
+bool ReplayStore::load_completing_physics(const std::filesystem::path& path, const std::vector<double>& tail) {
+  return load_file(path, tail);
+}
+
+bool ReplayStore::load_file(const std::filesystem::path& path, const std::vector<double>& physics_tail) {
   try {
     BinaryFileReader in(path);
     const std::string file = path.string();
@@ -111,9 +117,15 @@ void ReplayStore::load(const std::filesystem::path& path) {
     if (version < 3 && options_.stored_labels) usage_error("{} is replay store format {}, which keeps no stored labels", file, version);
     const std::vector<SavedOption> expected = layout_options(options_, version);
     if (in.read_value<std::uint32_t>() != expected.size()) usage_error("{} is corrupt: unexpected option count", file);
+    const std::int64_t dim = options_.physics_state_dim;
+    std::int64_t saved_dim = dim;  // the file's physics state size
     for (const SavedOption& option : expected) {
       const auto value = in.read_value<std::int64_t>();
-      if (value != option.value) {
+      const bool completable = std::string(option.name) == "physics_state_dim" && !physics_tail.empty() &&
+                               value > 0 && value + static_cast<std::int64_t>(physics_tail.size()) == dim;
+      if (completable) {
+        saved_dim = value;
+      } else if (value != option.value) {
         // The one a binary can change under a run: a task that began to keep its episode's model
         // values with the simulator state (Task::episode_model).
         const std::string why = std::string(option.name) == "physics_state_dim"
@@ -145,7 +157,10 @@ void ReplayStore::load(const std::filesystem::path& path) {
     if (actions_.begin_id() % options_.action_dim != 0 || actions_.size() % options_.action_dim != 0) {
       usage_error("{} is corrupt: its actions are not whole {}-float records", file, options_.action_dim);
     }
-    read_ring(in, physics_, std::numeric_limits<std::int64_t>::max() / 2, "the physics states");
+    FifoRing<double> saved_physics;  // an older layout's, completed below
+    if (saved_dim != dim) saved_physics.set_record_size(static_cast<std::size_t>(saved_dim));
+    read_ring(in, saved_dim != dim ? saved_physics : physics_, std::numeric_limits<std::int64_t>::max() / 2,
+              "the physics states");
     if (has_stored_labels()) {
       read_ring(in, labels_, d2_capacity() * options_.action_dim, "the stored labels");
       labelled_end_ = in.read_value<std::int64_t>();
@@ -155,12 +170,23 @@ void ReplayStore::load(const std::filesystem::path& path) {
       }
     }
     frames_.load(in);
-    if (options_.physics_state_dim > 0 &&
-        (physics_.begin_id() != frames_.begin_id() * options_.physics_state_dim ||
-         physics_.end_id() != frames_.end_id() * options_.physics_state_dim)) {
+    const FifoRing<double>& saved = saved_dim != dim ? saved_physics : physics_;
+    if (saved_dim > 0 && (saved.begin_id() != frames_.begin_id() * saved_dim ||
+                          saved.end_id() != frames_.end_id() * saved_dim)) {
       usage_error("{} is corrupt: its physics states do not match its frames", file);
     }
+    if (saved_dim != dim) {
+      physics_.reset(frames_.begin_id() * dim);
+      physics_.reserve(static_cast<std::size_t>((frames_.end_id() - frames_.begin_id()) * dim));
+      for (std::size_t i = 0; i < saved.size(); ++i) {
+        physics_.push_back(saved[i]);
+        if ((i + 1) % static_cast<std::size_t>(saved_dim) == 0) {
+          for (double value : physics_tail) physics_.push_back(value);
+        }
+      }
+    }
     check_loaded_references(file);
+    return saved_dim != dim;
   } catch (...) {
     clear();
     throw;

@@ -33,6 +33,8 @@ DmcEnv::DmcEnv(std::unique_ptr<Task> task, const EnvOptions& options)
   std::vector<double> episode_model;
   task_->episode_model(physics_, episode_model);
   spec_.physics_state_dim = physics_.flat_state_size() + static_cast<int>(episode_model.size());
+  spec_.episode_model_dim = static_cast<int>(episode_model.size());
+  spec_.episode_model_in_dynamics = !episode_model.empty() && task_->episode_model_in_dynamics();
   spec_.physics_qpos_dim = m->nq;
   spec_.physics_qvel_dim = m->nv;
   if (options.observation_kind == ObservationKind::Pixels) {

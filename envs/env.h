@@ -33,6 +33,10 @@ struct EnvSpec {
   // TimeStep::physics: [time, qpos, qvel, act, qacc_warmstart] (Physics::flat_state), then the
   // model values the episode set (Task::episode_model: reacher-easy's target).
   int physics_state_dim = 0;
+  // Of those, the episode's model values (last), and whether they enter the dynamics: finger-spin's
+  // damping does; reacher-easy's target, with contacts off, only rewards and draws.
+  int episode_model_dim = 0;
+  bool episode_model_in_dynamics = false;
   int physics_qpos_dim = 0;          // nq: qpos starts at index 1
   int physics_qvel_dim = 0;          // nv: qvel follows qpos
 

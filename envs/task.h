@@ -49,6 +49,9 @@ class Task {
   // default.
   virtual void episode_model(const Physics& physics, std::vector<double>& out) const;
   virtual void set_episode_model(Physics& physics, const double* values) const;
+  // Whether those values change how the simulator steps. When they do not, a replay without them
+  // still reaches the recorded states (only its rewards and frames differ). Default: they do.
+  virtual bool episode_model_in_dynamics() const { return true; }
 };
 
 }  // namespace skipframe

@@ -55,6 +55,9 @@ class ReacherEasy : public Task {
     m->geom_pos[3 * target + 1] = values[2];
   }
 
+  // Contacts are off (reacher.xml): the target is seen and rewarded, never touched.
+  bool episode_model_in_dynamics() const override { return false; }
+
   void observation(const Physics& physics, std::vector<double>& out) const override {
     // position: qpos (shoulder, wrist); to_target: target - finger in x, y; velocity: qvel.
     const mjModel* m = physics.model();

@@ -8,8 +8,11 @@
 // run.probe_best = false); --every-evaluation does so for every evaluation train.csv logged, loading
 // the checkpoint once. --scale picks whose spread scales each coordinate (the run's
 // run.probe_scale unless given): with --as-of-env-step and the other choice, the same draws are
-// scored the other way beside what train.csv logged. Reads the run; writes nothing there.
+// scored the other way beside what train.csv logged. An older reacher-easy state run, whose stored
+// states lack the target, is probed with its reward errors left out (docs/probe.md). Reads the run;
+// writes nothing there.
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <cmath>
 #include <filesystem>
@@ -127,6 +130,33 @@ std::string scale_text(ProbeScale scale) {
   return scale == ProbeScale::D2 ? "spread over every D2 transition drawn from" : "samples' spread";
 }
 
+// Loads the checkpoint's store. A run saved before its task kept the episode's model values with the
+// simulator state (reacher-easy's target) is completed with this env's values where they do not enter
+// the dynamics: its states then replay exactly, its rewards and frames do not. True when it was.
+bool load_probe_store(ReplayStore& store, const std::filesystem::path& file, DmcEnv& env) {
+  const EnvSpec& spec = env.spec();
+  if (spec.episode_model_dim == 0 || spec.episode_model_in_dynamics ||
+      spec.observation_kind != ObservationKind::States) {
+    store.load(file);
+    return false;
+  }
+  std::vector<double> state;
+  env.physics_state(state);
+  const std::vector<double> tail(state.end() - spec.episode_model_dim, state.end());
+  if (!store.load_completing_physics(file, tail)) return false;
+  spdlog::warn("{} keeps {}'s simulator states without the {} model values each episode sets (an older binary "
+               "saved it); they do not enter this task's dynamics, so the state errors are exact, but the replayed "
+               "rewards are not the episode's: reward_error is left out (null)",
+               file.string(), spec.task, spec.episode_model_dim);
+  return true;
+}
+
+void leave_out_reward_errors(ProbeResult& result) {
+  for (auto* view : {&result.candidates, &result.d1_candidates}) {
+    for (auto& entry : *view) entry.second.reward_error = std::nan("");
+  }
+}
+
 void add_run_fields(nlohmann::json& json, const ProbeArgs& args, const TrainerSettings& settings) {
   json["run"] = args.run;
   json["task"] = settings.task;
@@ -147,7 +177,8 @@ nlohmann::json as_of_json(const ProbeResult& result, std::int64_t at, const Logg
 // --every-evaluation: each evaluation train.csv logged a probe at, probed again from the one
 // checkpoint, a row each; a cell is the replayed mean beside the logged one.
 void print_every_evaluation(const ProbeArgs& args, const TrainerSettings& settings, ReplayStore& store,
-                            DmcEnv& env, const Method& method, const ProbeOptions& base, ProbeScale logged_scale) {
+                            DmcEnv& env, const Method& method, const ProbeOptions& base, ProbeScale logged_scale,
+                            bool rewards_replayed) {
   const ProbeRows rows = read_probe_rows(args.run);
   if (rows.empty()) {
     usage_error("--every-evaluation: {} logged no probe (run.probe_samples = {})",
@@ -168,6 +199,7 @@ void print_every_evaluation(const ProbeArgs& args, const TrainerSettings& settin
     const auto& [at, logged] = evaluations[i];
     ProbeResult result = probe_pseudo_actions(store, env, *method.agent, options[i]);
     result.env_steps = at;
+    if (!rewards_replayed) leave_out_reward_errors(result);
     if (args.json) {
       json_rows.push_back(as_of_json(result, at, logged, logged_scale));
       continue;
@@ -214,7 +246,7 @@ void run_probe_command(const ProbeArgs& args) {
   DmcEnv& env = *loaded.env;
   const Method& method = loaded.method;
   ReplayStore store(trainer_replay_options(settings, env.spec(), method.relabeler->needs()));
-  store.load(checkpoint / "replay.bin");
+  const bool rewards_replayed = !load_probe_store(store, checkpoint / "replay.bin", env);
 
   ProbeOptions options;
   options.samples = args.samples;
@@ -224,7 +256,7 @@ void run_probe_command(const ProbeArgs& args) {
   const ProbeScale logged_scale = parse_probe_scale(settings.probe_scale, "the run's run.probe_scale");
   options.scale = args.scale.empty() ? logged_scale : parse_probe_scale(args.scale, "--scale");
   if (args.every_evaluation) {
-    print_every_evaluation(args, settings, store, env, method, options, logged_scale);
+    print_every_evaluation(args, settings, store, env, method, options, logged_scale, rewards_replayed);
     return;
   }
   std::optional<LoggedProbe> logged;
@@ -237,6 +269,7 @@ void run_probe_command(const ProbeArgs& args) {
   }
   ProbeResult result = probe_pseudo_actions(store, env, *method.agent, options);
   if (args.as_of_env_step) result.env_steps = *args.as_of_env_step;
+  if (!rewards_replayed) leave_out_reward_errors(result);
 
   if (args.json) {
     nlohmann::json json = logged ? as_of_json(result, *args.as_of_env_step, *logged, logged_scale) : probe_json(result);

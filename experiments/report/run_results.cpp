@@ -27,11 +27,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int position_in(const std::vector<std::string>& order, const std::string& name) {
-  const auto found = std::find(order.begin(), order.end(), name);
-  return found == order.end() ? static_cast<int>(order.size()) : static_cast<int>(found - order.begin());
-}
-
 // "K=2" before "K=10": digit runs compare as numbers, so sweep labels sort the way they were swept.
 bool natural_less(const std::string& a, const std::string& b) {
   std::size_t i = 0, j = 0;

@@ -94,6 +94,50 @@ TEST(ReplayPhysics, StatesSurviveSaveAndLoad) {
   std::filesystem::remove(path);
 }
 
+// A file whose states lack the task's episode model values (an older binary's layout) loads only
+// when asked to complete them, with exactly the values it is given after each state.
+TEST(ReplayPhysics, AnOlderLayoutsStatesAreCompletedWithTheTailOnlyWhenAsked) {
+  const auto path = std::filesystem::temp_directory_path() / "skipframe_replay_physics_older.bin";
+  ReplayStore older(physics_options(4));
+  for (int episode = 0; episode < 8; ++episode) testing::feed_episode(older, episode, kEpisodeSteps);  // wrapped
+  older.save(path);
+  const std::vector<double> tail = {-1.5, 2.5};
+  ReplayOptions wider = physics_options(4);
+  wider.physics_state_dim = kPhysicsDim + static_cast<int>(tail.size());
+  ReplayStore plain(wider);
+  try {
+    plain.load(path);
+    ADD_FAILURE() << "load() took another layout";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("physics_state_dim = 3"), std::string::npos) << e.what();
+  }
+  ReplayStore completed(wider);
+  ASSERT_TRUE(completed.load_completing_physics(path, tail));
+  ASSERT_EQ(completed.d2_size(), older.d2_size());
+  ASSERT_GT(completed.d1_size(), 0);
+  for (ReplayView view : {ReplayView::D1, ReplayView::D2}) {
+    const std::int64_t size = view == ReplayView::D1 ? completed.d1_size() : completed.d2_size();
+    for (std::int64_t position = 0; position < size; ++position) {
+      const auto ids = completed.newest_frame_ids(view, position);
+      for (std::int64_t frame : {ids.first, ids.second}) {
+        const double* state = completed.physics_state(frame);
+        for (int i = 0; i < kPhysicsDim; ++i) EXPECT_EQ(state[i], older.physics_state(frame)[i]);
+        EXPECT_EQ(state[kPhysicsDim], tail[0]);
+        EXPECT_EQ(state[kPhysicsDim + 1], tail[1]);
+      }
+    }
+  }
+  // The current layout loads as it is, the tail unused; a tail of another length completes nothing.
+  ReplayStore same(physics_options(4));
+  EXPECT_FALSE(same.load_completing_physics(path, tail));
+  EXPECT_EQ(same.physics_state(same.newest_frame_ids(ReplayView::D2, 0).first)[kPhysicsDim - 1],
+            older.physics_state(older.newest_frame_ids(ReplayView::D2, 0).first)[kPhysicsDim - 1]);
+  ReplayStore longer_tail(wider);
+  EXPECT_THROW(longer_tail.load_completing_physics(path, {1.0, 2.0, 3.0}), UsageError);
+  EXPECT_EQ(longer_tail.d2_size(), 0);  // left empty
+  std::filesystem::remove(path);
+}
+
 TEST(ReplayPhysics, AFrameWithoutItsStateIsRefused) {
   const ReplayOptions options = physics_options(4);
   ReplayStore store(options);

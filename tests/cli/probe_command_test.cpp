@@ -9,10 +9,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "program_runner.h"
+#include "tests/checkpoint_relisting.h"
 
 namespace skipframe {
 namespace {
@@ -21,9 +24,10 @@ using testing::fresh_temp_dir;
 using testing::run_skipframe;
 
 // A short state run of cartpole-swingup with small networks; its final checkpoint is probed.
-std::string train_short_run(const std::string& name, const std::string& method, const std::string& extra = "") {
+std::string train_short_run(const std::string& name, const std::string& method, const std::string& extra = "",
+                            const std::string& task = "cartpole-swingup") {
   const std::string dir = fresh_temp_dir("probe_" + name) + "/run";
-  const auto result = run_skipframe("train --task cartpole-swingup --method " + method +
+  const auto result = run_skipframe("train --task " + task + " --method " + method +
                                     " --obs states --seed 2 --env-steps 600 --out " + dir +
                                     " --set run.eval_every=600 --set run.eval_episodes=1 --set train.seed_agent_steps=16"
                                     " --set train.batch_size=8 --set agent.hidden_dim=32 --set agent.idm_hidden_dim=32 " +
@@ -357,6 +361,89 @@ TEST(ProbeCommand, ScaleFollowsTheRunUnlessGiven) {
   EXPECT_NE(bad_setting.err.find("run.probe_scale"), std::string::npos) << bad_setting.err;
   EXPECT_NE(bad_setting.err.find("median"), std::string::npos) << bad_setting.err;
   EXPECT_NE(bad_setting.err.find("d2"), std::string::npos) << bad_setting.err;
+}
+
+// Rewrites a run's checkpointed replay store as a binary that kept no episode model values with the
+// simulator states wrote it (buffers/replay_store_file.cpp's format): physics_state_dim `dropped`
+// smaller, and every state without its last `dropped` values. The manifest then lists the new file.
+void drop_episode_model_from_store(const std::string& run, int dropped) {
+  const std::filesystem::path file = std::filesystem::path(run) / "checkpoint" / "replay.bin";
+  const std::string bytes = testing::slurp(file);
+  std::size_t at = 0;
+  const auto read_int = [&](std::size_t size) {
+    std::int64_t value = 0;
+    std::memcpy(&value, bytes.data() + at, size);  // little-endian, as the store writes
+    at += size;
+    return value;
+  };
+  const std::int64_t tag_bytes = read_int(8);
+  at += tag_bytes;  // the tag
+  ASSERT_EQ(read_int(4), 3);   // format version
+  ASSERT_EQ(read_int(4), 14);  // options
+  const std::size_t dim_at = at + 8 * 12;  // physics_state_dim, the 13th option
+  at = dim_at;
+  const std::int64_t dim = read_int(8);
+  ASSERT_GT(dim, dropped);
+  at = dim_at + 16;                  // past it and stored_labels
+  at += 8 + 1 + 8 + 8 + 4 + 8;       // env steps, the open episode's cursor
+  const std::int64_t rewards = read_int(4);
+  at += 8 * rewards;                 // its awaiting window's rewards
+  for (std::int64_t record : {40, 40, 4}) {  // D1 and D2 (transitions), the actions (floats)
+    read_int(8);                     // the first id
+    const std::int64_t entries = read_int(8);
+    at += record * entries;
+  }
+  const std::size_t ring_at = at;
+  const std::int64_t begin = read_int(8), count = read_int(8);
+  ASSERT_EQ(begin % dim, 0);
+  ASSERT_EQ(count % dim, 0);
+  const std::int64_t kept = dim - dropped;
+  std::string out = bytes.substr(0, dim_at);
+  const auto write_int = [&out](std::int64_t value) { out.append(reinterpret_cast<const char*>(&value), 8); };
+  write_int(kept);
+  out += bytes.substr(dim_at + 8, ring_at - dim_at - 8);
+  write_int(begin / dim * kept);
+  write_int(count / dim * kept);
+  for (std::int64_t state = 0; state < count / dim; ++state) out += bytes.substr(at + 8 * state * dim, 8 * kept);
+  out += bytes.substr(at + 8 * count);
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << out;
+  testing::relist_checkpoint_file(run, "replay.bin");
+}
+
+// A reacher-easy run saved before its target was kept with the simulator states: the probe still
+// replays it (the target, with contacts off, moves nothing), with the same state errors as the run
+// saved today and no reward errors, which would need the target; resuming it is refused.
+TEST(ProbeCommand, ReacherRunWithoutItsTargetsReplaysItsStatesAndLeavesOutRewards) {
+  const std::string dir = train_short_run("reacher_older", "sac_avg_aux", "", "reacher-easy");
+  const auto today = run_skipframe("probe --run " + dir + " --samples 32 --json");
+  ASSERT_EQ(today.exit_status, 0) << today.err;
+  ASSERT_NO_FATAL_FAILURE(drop_episode_model_from_store(dir, 3));  // the target's size, x and y
+  const auto older = run_skipframe("probe --run " + dir + " --samples 32 --json");
+  ASSERT_EQ(older.exit_status, 0) << older.err;
+  EXPECT_NE(older.err.find("without the 3 model values"), std::string::npos) << older.err;
+  EXPECT_NE(older.err.find("reward_error is left out"), std::string::npos) << older.err;
+  const auto now_report = nlohmann::json::parse(today.out);
+  const auto old_report = nlohmann::json::parse(older.out);
+  int compared = 0;
+  for (const char* view : {"candidates", "d1"}) {
+    for (const auto& [name, expected] : now_report[view].items()) {
+      if (expected.is_null()) continue;
+      const auto& got = old_report[view][name];
+      for (const char* field : {"state_error", "median_state_error", "position_error", "velocity_error"}) {
+        EXPECT_EQ(got[field], expected[field]) << view << " " << name << " " << field;
+      }
+      EXPECT_TRUE(expected["reward_error"].is_number()) << view << " " << name;
+      EXPECT_TRUE(got["reward_error"].is_null()) << view << " " << name;
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 8);  // recorded, idm, average, best, hold, random; recorded, idm, random on D1
+  EXPECT_EQ(old_report["transfer"], now_report["transfer"]);
+  EXPECT_EQ(old_report["candidates"]["recorded"]["state_error"].get<double>(), 0.0);
+  std::filesystem::remove(std::filesystem::path(dir) / "summary.json");  // else there is nothing to resume
+  const auto resumed = run_skipframe("train --resume " + dir);
+  EXPECT_EQ(resumed.exit_status, 2);
+  EXPECT_NE(resumed.err.find("physics_state_dim"), std::string::npos) << resumed.err;
 }
 
 TEST(ProbeCommand, BadInputIsRefusedNamingIt) {

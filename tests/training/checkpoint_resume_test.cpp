@@ -25,6 +25,7 @@
 #include "core/util/errors.h"
 #include "core/trainer/checkpoint.h"
 #include "experiments/run/training_run.h"
+#include "tests/checkpoint_relisting.h"
 #include "tests/training/run_fixtures.h"
 
 namespace skipframe {
@@ -34,6 +35,7 @@ namespace fs = std::filesystem;
 using testing::fresh_run_dir;
 using testing::read_csv;
 using testing::slurp;
+using testing::relist_checkpoint_file;
 
 // ---- the program as a child process ----
 
@@ -476,22 +478,6 @@ TEST_F(FinishedStateRun, EditedConfigIsRefused) {
   const fs::path copy = unfinished_copy("edited");
   ASSERT_NO_FATAL_FAILURE(replace_first(copy / "config.toml", "seed = 2", "seed = 3"));
   expect_refused_in_process(copy, "run.seed");
-}
-
-// Lists one of the checkpoint's files in its manifest as it now is, as a binary that wrote this
-// file would have: the edit is then what the checkpoint holds, not damage the manifest catches.
-void relist_checkpoint_file(const fs::path& copy, const std::string& name) {
-  const fs::path edited = copy / "checkpoint" / name;
-  nlohmann::ordered_json manifest = nlohmann::ordered_json::parse(slurp(copy / "checkpoint" / "MANIFEST.json"));
-  for (auto& file : manifest["files"]) {
-    if (file["name"] != name) continue;
-    file["bytes"] = fs::file_size(edited);
-    file["hash"] = manifest_hash(edited);
-  }
-  // The manifest's hash of itself, as write_checkpoint computes it.
-  manifest.erase("manifest_hash");
-  manifest["manifest_hash"] = text_hash(manifest.dump());
-  std::ofstream(copy / "checkpoint" / "MANIFEST.json") << manifest.dump(2);
 }
 
 // Makes a run copy look begun by a binary older than the setting on `key_line` (e.g.
