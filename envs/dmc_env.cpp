@@ -137,6 +137,11 @@ void DmcEnv::physics_state(std::vector<double>& out) const {
   task_->episode_model(physics_, out);
 }
 
+void DmcEnv::physics_observation(std::vector<double>& out) const {
+  out.clear();
+  task_->observation(physics_, out);
+}
+
 void DmcEnv::step_physics(const std::vector<double>& action) {
   validate_action(action);
   task_->apply_action(physics_, action);

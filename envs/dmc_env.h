@@ -47,6 +47,7 @@ class DmcEnv : public Env, public PhysicsReplay {
   void step_physics(const std::vector<double>& action) override;
   double physics_reward() const override { return task_->reward(physics_); }
   void physics_state(std::vector<double>& out) const override;
+  void physics_observation(std::vector<double>& out) const override;
   std::vector<std::string> coordinate_names() const override;
 
  private:

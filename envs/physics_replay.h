@@ -1,8 +1,8 @@
 #pragma once
 // PhysicsReplay: what replaying a stored window on the simulator needs, and nothing more: restore
 // a stored simulator state (TimeStep::physics), apply one control step of an action with the
-// task's own sequence, and read back the state, the reward and a frame. The pseudo-action probe
-// and the oracle relabeler work through it; DmcEnv implements it.
+// task's own sequence, and read back the state, the reward, the observation and a frame. The
+// pseudo-action probe and the oracle relabeler work through it; DmcEnv implements it.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -24,6 +24,8 @@ class PhysicsReplay {
   virtual double physics_reward() const = 0;
   // The simulator state, as TimeStep::physics lays it out.
   virtual void physics_state(std::vector<double>& out) const = 0;
+  // The task's state observation of the simulator state (TimeStep::state's values).
+  virtual void physics_observation(std::vector<double>& out) const = 0;
   // The current state rendered as a 3 x H x W frame.
   virtual void render_into(std::uint8_t* chw_out) = 0;
   // "qpos <joint>" / "qvel <joint>" for each qpos and qvel coordinate, "[i]" for a joint's i-th.

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <memory>
 #include <random>
+#include <stdexcept>
 #include <utility>
 
 #include "agents/api/relabeler_registry.h"
@@ -333,6 +334,51 @@ std::map<std::string, CandidateError> probe_d1(ReplayStore& store, PhysicsReplay
   return result;
 }
 
+// The held windows (LabelTransfer): each D2 sample's start, its window's first action held for K
+// steps. Every label in `transfer` that labels canonical batches labels them (the batch's next
+// observation is the held end state's) and gets its held errors.
+void probe_held(ReplayStore& store, PhysicsReplay& env, Agent& agent, const ProbeOptions& options,
+                const ViewSamples& samples, int k, std::map<std::string, LabelTransfer>& transfer) {
+  const EnvSpec& spec = env.spec();
+  const int n = static_cast<int>(samples.frames.size());
+  const int a = spec.action_dim;
+  const int qpos = spec.physics_qpos_dim, qvel = spec.physics_qvel_dim;
+  const int width = samples.batch.channels;  // one frame a stack: the observation's length
+  TransitionBatch held_batch = samples.batch;
+  std::vector<std::vector<double>> starts(n), ends(n);
+  std::vector<double> observation;
+  for (int i = 0; i < n; ++i) {
+    const double* start = store.physics_state(samples.frames[i].first);
+    starts[i].assign(start, start + store.options().physics_state_dim);
+    replay_window(env, starts[i], held(row_of(samples.batch.window_first_actions, i, a), k), ends[i]);
+    env.physics_observation(observation);
+    if (static_cast<int>(observation.size()) != width) {
+      throw std::logic_error(fmt::format("probe: an observation of {} values for a batch of {}", observation.size(), width));
+    }
+    std::copy(observation.begin(), observation.end(), held_batch.next_obs_states.begin() + static_cast<std::ptrdiff_t>(i) * width);
+  }
+  std::vector<double> reached;
+  for (LabelSource& source : label_sources(store, env, agent, options, /*canonical=*/true)) {
+    const auto entry = transfer.find(source.name);
+    if (entry == transfer.end()) continue;
+    TransitionBatch copy = held_batch;
+    source.relabeler->label(copy);
+    double state_total = 0.0, action_total = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const std::vector<double> label = row_of(copy.actions, i, a);
+      const std::vector<double> right = row_of(samples.batch.window_first_actions, i, a);
+      replay_window(env, starts[i], held(label, k), reached);
+      const SquaredWindowError squared = squared_window_error(reached, ends[i].data() + 1, samples.scale.data(), qpos, qvel);
+      state_total += std::sqrt(squared.total / (qpos + qvel));
+      double squared_action = 0.0;
+      for (int d = 0; d < a; ++d) squared_action += (label[d] - right[d]) * (label[d] - right[d]);
+      action_total += std::sqrt(squared_action / a);
+    }
+    entry->second.held_state_error = state_total / n;
+    entry->second.held_action_error = action_total / n;
+  }
+}
+
 std::vector<std::string> candidate_names(bool canonical) {
   std::vector<std::string> names = {"recorded"};
   for (const std::string& relabeler_name : relabeler_names()) {
@@ -466,7 +512,8 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, PhysicsReplay& env, Agent& 
   }
 
   // A label's transfer needs best and the d1 view: keep best's and the d1 view's labels' outcomes.
-  const bool transfer_measured = options.include_best && options.include_d1 && store.d1_size() > 0;
+  const bool transfer_measured =
+      options.include_transfer && options.include_best && options.include_d1 && store.d1_size() > 0;
   const std::vector<std::string> d1_names = probe_d1_candidate_names();
   std::vector<bool> kept(names.size(), false);
   for (std::size_t c = 0; c < names.size() && transfer_measured; ++c) {
@@ -529,6 +576,13 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, PhysicsReplay& env, Agent& 
       label.d2_action_from_best = scorer.action_distance(c, b);
       result.transfer[name] = label;
     }
+    const bool held_measurable = !pixels && replay.frame_stack == 1 && options.episode_model_stored;
+    if (held_measurable && !result.transfer.empty()) probe_held(store, env, agent, options, samples, k, result.transfer);
+  }
+  if (!options.episode_model_stored) {
+    for (auto* view : {&result.candidates, &result.d1_candidates}) {
+      for (auto& entry : *view) entry.second.reward_error = std::nan("");
+    }
   }
   return result;
 }
@@ -547,7 +601,9 @@ nlohmann::json probe_json(const ProbeResult& result) {
     json["transfer"][name] = {{"d1_state_error", label.d1_state_error},
                               {"d2_state_from_best", label.d2_state_from_best},
                               {"d1_action_error", label.d1_action_error},
-                              {"d2_action_from_best", label.d2_action_from_best}};
+                              {"d2_action_from_best", label.d2_action_from_best},
+                              {"held_state_error", label.held_state_error ? nlohmann::json(*label.held_state_error) : nlohmann::json()},
+                              {"held_action_error", label.held_action_error ? nlohmann::json(*label.held_action_error) : nlohmann::json()}};
   }
   return json;
 }

@@ -74,7 +74,15 @@ struct ProbeOptions {
   // other candidates once each, so it is most of what a probe costs; leaving it out changes no
   // other candidate's numbers (the samples and the random actions are drawn the same).
   bool include_best = true;
+  // false: no transfer (LabelTransfer), which keeps reached states and replays the held windows;
+  // the other numbers are unchanged. The trainer logs none, so it asks for none.
+  bool include_transfer = true;
   ProbeScale scale = ProbeScale::Samples;
+  // false: the store's simulator states lack the episode's model values (an older binary's
+  // layout, completed with other values: EnvSpec::episode_model_in_dynamics is false). The states
+  // replay exactly, the rewards and observations do not: every reward_error is NaN, and the held
+  // windows (LabelTransfer) are not measured.
+  bool episode_model_stored = true;
 };
 
 // The sample with the largest state error of a candidate, and the coordinate that contributed most.
@@ -104,11 +112,20 @@ struct CandidateError {
 // action inside it), so its error holds a floor; best stands in for the best constant label, and
 // the label's distance from best's outcome is the comparable part: to first order its error
 // squared is best's squared plus this distance squared, so their difference understates it.
+//
+// The held windows separate the two things a D1-to-D2 gap can hold: from each D2 sample's start
+// state, the window's first action a_t held for K steps. Such a window is constant, as D1's are,
+// so its right label is known (a_t); it starts where D2's windows start; and the IDM never trained
+// on it. Against the D1 error it shows the IDM's generalisation gap, against the D2 distance the
+// cost of the switching action. Measured for state runs with one frame a stack (the label's input
+// is then the observation of the held end state alone).
 struct LabelTransfer {
   double d1_state_error = 0.0;       // D1: mean RMS of (reached - recorded end state) / D2's scale
   double d2_state_from_best = 0.0;   // D2: mean RMS of (reached - the state best's action reached) / scale
   double d1_action_error = 0.0;      // D1: mean RMS over action dimensions of (label - recorded action)
   double d2_action_from_best = 0.0;  // D2: mean RMS over action dimensions of (label - best's action)
+  std::optional<double> held_state_error;   // held: mean RMS of (reached - the held end state) / D2's scale
+  std::optional<double> held_action_error;  // held: mean RMS over action dimensions of (label - a_t)
 };
 
 struct ProbeResult {
@@ -152,7 +169,9 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, PhysicsReplay& env, Agent& 
 // "velocity_error": v, "reward_error": r, "worst": {"state_error", "d2_position", "env_step", "offset",
 // "coordinate", "deviation", "scale"}, "pixel_error": y or null}, ..., "idm": {...} or null},
 // "d1": {"recorded": {...}, "idm": {...} or null, "random": {...}} or null,
-// "transfer": {"idm": {"d1_state_error", "d2_state_from_best", "d1_action_error", "d2_action_from_best"}} or null}
+// "transfer": {"idm": {"d1_state_error", "d2_state_from_best", "d1_action_error", "d2_action_from_best",
+// "held_state_error", "held_action_error" (null where not measured)}} or null}; reward_error is null
+// where ProbeOptions::episode_model_stored is false.
 nlohmann::json probe_json(const ProbeResult& result);
 
 }  // namespace skipframe

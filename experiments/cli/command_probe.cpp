@@ -9,8 +9,8 @@
 // the checkpoint once. --scale picks whose spread scales each coordinate (the run's
 // run.probe_scale unless given): with --as-of-env-step and the other choice, the same draws are
 // scored the other way beside what train.csv logged. An older reacher-easy state run, whose stored
-// states lack the target, is probed with its reward errors left out (docs/probe.md). Reads the run;
-// writes nothing there.
+// states lack the target, is probed with its reward errors and held windows left out
+// (docs/probe.md). Reads the run; writes nothing there.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -146,15 +146,9 @@ bool load_probe_store(ReplayStore& store, const std::filesystem::path& file, Dmc
   if (!store.load_completing_physics(file, tail)) return false;
   spdlog::warn("{} keeps {}'s simulator states without the {} model values each episode sets (an older binary "
                "saved it); they do not enter this task's dynamics, so the state errors are exact, but the replayed "
-               "rewards are not the episode's: reward_error is left out (null)",
+               "rewards and observations are not the episode's: reward_error and the held windows are left out (null)",
                file.string(), spec.task, spec.episode_model_dim);
   return true;
-}
-
-void leave_out_reward_errors(ProbeResult& result) {
-  for (auto* view : {&result.candidates, &result.d1_candidates}) {
-    for (auto& entry : *view) entry.second.reward_error = std::nan("");
-  }
 }
 
 void add_run_fields(nlohmann::json& json, const ProbeArgs& args, const TrainerSettings& settings) {
@@ -177,8 +171,7 @@ nlohmann::json as_of_json(const ProbeResult& result, std::int64_t at, const Logg
 // --every-evaluation: each evaluation train.csv logged a probe at, probed again from the one
 // checkpoint, a row each; a cell is the replayed mean beside the logged one.
 void print_every_evaluation(const ProbeArgs& args, const TrainerSettings& settings, ReplayStore& store,
-                            DmcEnv& env, const Method& method, const ProbeOptions& base, ProbeScale logged_scale,
-                            bool rewards_replayed) {
+                            DmcEnv& env, const Method& method, const ProbeOptions& base, ProbeScale logged_scale) {
   const ProbeRows rows = read_probe_rows(args.run);
   if (rows.empty()) {
     usage_error("--every-evaluation: {} logged no probe (run.probe_samples = {})",
@@ -199,7 +192,6 @@ void print_every_evaluation(const ProbeArgs& args, const TrainerSettings& settin
     const auto& [at, logged] = evaluations[i];
     ProbeResult result = probe_pseudo_actions(store, env, *method.agent, options[i]);
     result.env_steps = at;
-    if (!rewards_replayed) leave_out_reward_errors(result);
     if (args.json) {
       json_rows.push_back(as_of_json(result, at, logged, logged_scale));
       continue;
@@ -246,17 +238,18 @@ void run_probe_command(const ProbeArgs& args) {
   DmcEnv& env = *loaded.env;
   const Method& method = loaded.method;
   ReplayStore store(trainer_replay_options(settings, env.spec(), method.relabeler->needs()));
-  const bool rewards_replayed = !load_probe_store(store, checkpoint / "replay.bin", env);
+  const bool completed = load_probe_store(store, checkpoint / "replay.bin", env);
 
   ProbeOptions options;
   options.samples = args.samples;
   options.pixel_samples = args.pixel_samples;
   options.seed = args.seed;
   options.include_best = !args.no_best;
+  options.episode_model_stored = !completed;
   const ProbeScale logged_scale = parse_probe_scale(settings.probe_scale, "the run's run.probe_scale");
   options.scale = args.scale.empty() ? logged_scale : parse_probe_scale(args.scale, "--scale");
   if (args.every_evaluation) {
-    print_every_evaluation(args, settings, store, env, method, options, logged_scale, rewards_replayed);
+    print_every_evaluation(args, settings, store, env, method, options, logged_scale);
     return;
   }
   std::optional<LoggedProbe> logged;
@@ -269,7 +262,6 @@ void run_probe_command(const ProbeArgs& args) {
   }
   ProbeResult result = probe_pseudo_actions(store, env, *method.agent, options);
   if (args.as_of_env_step) result.env_steps = *args.as_of_env_step;
-  if (!rewards_replayed) leave_out_reward_errors(result);
 
   if (args.json) {
     nlohmann::json json = logged ? as_of_json(result, *args.as_of_env_step, *logged, logged_scale) : probe_json(result);
@@ -322,6 +314,11 @@ void run_probe_command(const ProbeArgs& args) {
                "{:.4g} from best's on D2\n",
                name, label.d1_state_error, label.d2_state_from_best, result.candidates.at("best").state_error,
                label.d1_action_error, label.d2_action_from_best);
+    if (label.held_state_error) {
+      fmt::print("{} on held windows (each D2 start, its first action held K steps; constant, and never trained on): "
+                 "{:.4g} from the held end state, its action {:.4g} from the held one\n",
+                 name, *label.held_state_error, *label.held_action_error);
+    }
   }
 }
 

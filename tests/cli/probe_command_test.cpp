@@ -77,7 +77,9 @@ TEST(ProbeCommand, SacIdmRunGivesEveryCandidate) {
   EXPECT_GT(std::abs(from_best - idm_error), 1e-9);
   // On D1 in D2's scale, not the d1 view's own (the two views' samples spread differently).
   EXPECT_GT(std::abs(transfer["d1_state_error"].get<double>() - report["d1"]["idm"]["state_error"].get<double>()), 1e-9);
-  for (const char* field : {"d1_state_error", "d2_state_from_best", "d1_action_error", "d2_action_from_best"}) {
+  for (const char* field : {"d1_state_error", "d2_state_from_best", "d1_action_error", "d2_action_from_best",
+                            "held_state_error", "held_action_error"}) {
+    ASSERT_TRUE(transfer[field].is_number()) << field;
     EXPECT_GT(transfer[field].get<double>(), 0.0) << field;
     EXPECT_TRUE(std::isfinite(transfer[field].get<double>())) << field;
   }
@@ -87,6 +89,7 @@ TEST(ProbeCommand, SacIdmRunGivesEveryCandidate) {
   const auto text = run_skipframe("probe --run " + dir + " --samples 64");
   ASSERT_EQ(text.exit_status, 0) << text.err;
   EXPECT_NE(text.out.find("idm from D1 to D2 (states in D2's scale): on D1 "), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("idm on held windows"), std::string::npos) << text.out;
   // Without best there is no floor to measure D2 against.
   const auto no_best = run_skipframe("probe --run " + dir + " --samples 64 --no-best --json");
   ASSERT_EQ(no_best.exit_status, 0) << no_best.err;
@@ -421,7 +424,7 @@ TEST(ProbeCommand, ReacherRunWithoutItsTargetsReplaysItsStatesAndLeavesOutReward
   const auto older = run_skipframe("probe --run " + dir + " --samples 32 --json");
   ASSERT_EQ(older.exit_status, 0) << older.err;
   EXPECT_NE(older.err.find("without the 3 model values"), std::string::npos) << older.err;
-  EXPECT_NE(older.err.find("reward_error is left out"), std::string::npos) << older.err;
+  EXPECT_NE(older.err.find("reward_error and the held windows are left out"), std::string::npos) << older.err;
   const auto now_report = nlohmann::json::parse(today.out);
   const auto old_report = nlohmann::json::parse(older.out);
   int compared = 0;
@@ -438,7 +441,12 @@ TEST(ProbeCommand, ReacherRunWithoutItsTargetsReplaysItsStatesAndLeavesOutReward
     }
   }
   EXPECT_GE(compared, 8);  // recorded, idm, average, best, hold, random; recorded, idm, random on D1
-  EXPECT_EQ(old_report["transfer"], now_report["transfer"]);
+  // The transfer's D1 and D2 halves too; the held windows need the target (the IDM observes it).
+  for (const char* field : {"d1_state_error", "d2_state_from_best", "d1_action_error", "d2_action_from_best"}) {
+    EXPECT_EQ(old_report["transfer"]["idm"][field], now_report["transfer"]["idm"][field]) << field;
+  }
+  EXPECT_TRUE(now_report["transfer"]["idm"]["held_state_error"].is_number());
+  EXPECT_TRUE(old_report["transfer"]["idm"]["held_state_error"].is_null());
   EXPECT_EQ(old_report["candidates"]["recorded"]["state_error"].get<double>(), 0.0);
   std::filesystem::remove(std::filesystem::path(dir) / "summary.json");  // else there is nothing to resume
   const auto resumed = run_skipframe("train --resume " + dir);

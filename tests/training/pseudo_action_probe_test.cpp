@@ -11,6 +11,7 @@
 #include <set>
 #include <string>
 
+#include "agents/api/inverse_dynamics_agent.h"
 #include "buffers/replay_store.h"
 #include "core/util/errors.h"
 #include "core/trainer/pseudo_action_probe.h"
@@ -282,6 +283,116 @@ TEST(PseudoActionProbe, D2ScaleIsTheSpreadOverEveryTransitionDrawnFrom) {
     EXPECT_NE(text.find("median"), std::string::npos) << text;
     EXPECT_NE(text.find("\"samples\""), std::string::npos) << text;
   }
+}
+
+// An IDM that needs no training: on a window batch it answers the window's first action a_t, on a
+// D1 batch the recorded action, so its right and wrong answers are known. It keeps every batch
+// it is asked to label.
+class FirstActionIdmAgent : public testing::NullAgent, public InverseDynamicsAgent {
+ public:
+  bool has_inverse_dynamics() const override { return true; }
+  int idm_steps_per_update() const override { return 1; }
+  Metrics fit_inverse_dynamics(const TransitionBatch&) override { return {}; }
+  void infer_pseudo_actions(TransitionBatch& batch) override {
+    labelled.push_back(batch);
+    if (!batch.window_first_actions.empty()) batch.actions = batch.window_first_actions;
+  }
+  Metrics update_critic_with_inferred_actions(TransitionBatch&) override { return {}; }
+  std::vector<TransitionBatch> labelled;
+};
+
+// The batches of D2 windows the IDM labelled: the D2 view's, then the held windows'.
+std::vector<const TransitionBatch*> window_batches(const FirstActionIdmAgent& agent) {
+  std::vector<const TransitionBatch*> batches;
+  for (const TransitionBatch& batch : agent.labelled) {
+    if (!batch.window_first_actions.empty()) batches.push_back(&batch);
+  }
+  return batches;
+}
+
+// The held windows hold each D2 window's first action from its start: a label that answers that
+// action is exact there (0, in states and actions), exact on D1 too, and short of best on D2, whose
+// windows switch action. The IDM sees the held end state's observation, not the recorded one.
+TEST(PseudoActionProbe, HeldWindowsScoreTheHeldActionAtZeroFromTheirOwnEndState) {
+  auto env = make_env("cartpole-swingup", EnvOptions{});
+  const int k = 8;
+  ReplayStore store(probe_store_options(env->spec(), k));
+  std::mt19937_64 generator(11);
+  std::normal_distribution<double> step_size(0.0, 0.3);
+  double action = 0.0;
+  fill(store, *env, k, 2, [&] {
+    // float32 values, as the trainer applies: the recorded actions then replay exactly.
+    action = static_cast<float>(std::clamp(action + step_size(generator), -1.0, 1.0));
+    return std::vector<double>{action};
+  });
+  FirstActionIdmAgent agent;
+  ProbeOptions options;
+  options.samples = 200;
+  options.seed = 3;
+  const ProbeResult result = probe_pseudo_actions(store, *env, agent, options);
+  ASSERT_EQ(result.transfer.count("idm"), 1u);
+  const LabelTransfer& idm = result.transfer.at("idm");
+  ASSERT_TRUE(idm.held_state_error.has_value());
+  ASSERT_TRUE(idm.held_action_error.has_value());
+  EXPECT_EQ(*idm.held_state_error, 0.0);
+  EXPECT_EQ(*idm.held_action_error, 0.0);
+  EXPECT_EQ(idm.d1_state_error, 0.0);
+  EXPECT_EQ(idm.d1_action_error, 0.0);
+  EXPECT_GT(idm.d2_state_from_best, 1e-4);  // a_t is not the best constant of a switching window
+  // On D2 the label is a_t, the hold candidate's action.
+  EXPECT_EQ(result.candidates.at("idm").state_error, result.candidates.at("hold").state_error);
+  const std::vector<const TransitionBatch*> windows = window_batches(agent);
+  ASSERT_EQ(windows.size(), 2u);
+  EXPECT_EQ(windows[1]->obs_states, windows[0]->obs_states);            // the same starts
+  EXPECT_NE(windows[1]->next_obs_states, windows[0]->next_obs_states);  // other ends
+
+  // Without the transfer, no held windows are labelled; the candidates are unchanged.
+  FirstActionIdmAgent quiet;
+  ProbeOptions without = options;
+  without.include_transfer = false;
+  const ProbeResult plain = probe_pseudo_actions(store, *env, quiet, without);
+  EXPECT_TRUE(plain.transfer.empty());
+  EXPECT_EQ(window_batches(quiet).size(), 1u);
+  EXPECT_EQ(plain.candidates.at("idm").state_error, result.candidates.at("idm").state_error);
+  EXPECT_EQ(plain.d1_candidates.at("idm").state_error, result.d1_candidates.at("idm").state_error);
+
+  // A store completed with other model values: rewards and held windows are left out.
+  FirstActionIdmAgent unstored;
+  ProbeOptions completed = options;
+  completed.episode_model_stored = false;
+  const ProbeResult older = probe_pseudo_actions(store, *env, unstored, completed);
+  EXPECT_FALSE(older.transfer.at("idm").held_state_error.has_value());
+  EXPECT_TRUE(std::isnan(older.candidates.at("recorded").reward_error));
+  EXPECT_TRUE(std::isnan(older.d1_candidates.at("recorded").reward_error));
+  EXPECT_EQ(older.candidates.at("best").state_error, result.candidates.at("best").state_error);
+}
+
+// Where each window holds one action, the held window is the recorded one: the observation the
+// probe computes for its end is the one the env recorded, to the bit.
+TEST(PseudoActionProbe, HeldWindowOfAConstantWindowEndsInTheRecordedObservation) {
+  auto env = make_env("cartpole-swingup", EnvOptions{});
+  const int k = 4;
+  ReplayStore store(probe_store_options(env->spec(), k));
+  const std::vector<double> constants = {0.5, -0.25};
+  std::size_t episode = 0;
+  int steps_in_episode = 0;
+  const int agent_steps_per_episode = (env->spec().episode_steps + k - 1) / k;
+  fill(store, *env, k, 2, [&] {
+    if (steps_in_episode == agent_steps_per_episode) {
+      steps_in_episode = 0;
+      ++episode;
+    }
+    ++steps_in_episode;
+    return std::vector<double>{constants[episode]};
+  });
+  FirstActionIdmAgent agent;
+  ProbeOptions options;
+  options.samples = 100;
+  const ProbeResult result = probe_pseudo_actions(store, *env, agent, options);
+  const std::vector<const TransitionBatch*> windows = window_batches(agent);
+  ASSERT_EQ(windows.size(), 2u);
+  EXPECT_EQ(windows[1]->next_obs_states, windows[0]->next_obs_states);
+  EXPECT_EQ(*result.transfer.at("idm").held_state_error, 0.0);
 }
 
 TEST(PseudoActionProbe, PixelErrorIsZeroForTheRecordedSequence) {
