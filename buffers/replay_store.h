@@ -37,6 +37,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <random>
 #include <string>
 #include <utility>
@@ -142,10 +143,14 @@ class ReplayStore {
   // options (a UsageError names the first that differs); if it fails, the store is left empty.
   void save(const std::filesystem::path& path) const;
   void load(const std::filesystem::path& path);
-  // As load(), but also takes a file whose physics states lack their last tail.size() values: one
+  // Completes one stored simulator state that lacks its last values: `state` holds the saved ones,
+  // to which it appends the rest; `observation` is that frame's state observation (empty in a
+  // pixel store).
+  using PhysicsCompletion = std::function<void(const std::vector<double>& observation, std::vector<double>& state)>;
+  // As load(), but also takes a file whose physics states lack their last `missing` values: one
   // saved by a binary that did not yet keep the task's episode model values with the simulator state
-  // (EnvSpec::episode_model_dim). Each of its states is completed with `tail`. True when one was.
-  bool load_completing_physics(const std::filesystem::path& path, const std::vector<double>& tail);
+  // (EnvSpec::episode_model_dim). Each of its states is completed by `complete`. True when one was.
+  bool load_completing_physics(const std::filesystem::path& path, int missing, const PhysicsCompletion& complete);
   void clear();
 
  private:
@@ -178,7 +183,7 @@ class ReplayStore {
   void frame_ids(const Transition& transition, std::int64_t* ids) const;
   std::int64_t oldest_frame(std::int64_t frame, std::int32_t frames_into_episode) const;
   void release_unneeded();
-  bool load_file(const std::filesystem::path& path, const std::vector<double>& physics_tail);
+  bool load_file(const std::filesystem::path& path, int missing, const PhysicsCompletion* complete);
   void check_loaded_references(const std::string& file) const;
   const FifoRing<Transition>& ring(ReplayView view) const;  // UsageError when D2 is absent
   // `d2_id`: the transition's global D2 id (its stored label), -1 for D1.

@@ -6,9 +6,13 @@
 //   actions    first id, count, then the float32 values
 //   physics    first id, count, then the float64 simulator states kept with the frames
 //   frames     the FrameStore's own section: live frames as encoded, with their references
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -98,13 +102,14 @@ void ReplayStore::save(const std::filesystem::path& path) const {
   out.commit();
 }
 
-void ReplayStore::load(const std::filesystem::path& path) { load_file(path, {}); }
+void ReplayStore::load(const std::filesystem::path& path) { load_file(path, 0, nullptr); }
 
-bool ReplayStore::load_completing_physics(const std::filesystem::path& path, const std::vector<double>& tail) {
-  return load_file(path, tail);
+bool ReplayStore::load_completing_physics(const std::filesystem::path& path, int missing,
+                                          const PhysicsCompletion& complete) {
+  return load_file(path, missing, &complete);
 }
 
-bool ReplayStore::load_file(const std::filesystem::path& path, const std::vector<double>& physics_tail) {
+bool ReplayStore::load_file(const std::filesystem::path& path, int missing, const PhysicsCompletion* complete) {
   try {
     BinaryFileReader in(path);
     const std::string file = path.string();
@@ -121,8 +126,8 @@ bool ReplayStore::load_file(const std::filesystem::path& path, const std::vector
     std::int64_t saved_dim = dim;  // the file's physics state size
     for (const SavedOption& option : expected) {
       const auto value = in.read_value<std::int64_t>();
-      const bool completable = std::string(option.name) == "physics_state_dim" && !physics_tail.empty() &&
-                               value > 0 && value + static_cast<std::int64_t>(physics_tail.size()) == dim;
+      const bool completable = std::string(option.name) == "physics_state_dim" && complete != nullptr &&
+                               missing > 0 && value > 0 && value + missing == dim;
       if (completable) {
         saved_dim = value;
       } else if (value != option.value) {
@@ -178,11 +183,27 @@ bool ReplayStore::load_file(const std::filesystem::path& path, const std::vector
     if (saved_dim != dim) {
       physics_.reset(frames_.begin_id() * dim);
       physics_.reserve(static_cast<std::size_t>((frames_.end_id() - frames_.begin_id()) * dim));
-      for (std::size_t i = 0; i < saved.size(); ++i) {
-        physics_.push_back(saved[i]);
-        if ((i + 1) % static_cast<std::size_t>(saved_dim) == 0) {
-          for (double value : physics_tail) physics_.push_back(value);
+      const bool states = options_.observation_kind == ObservationKind::States;
+      std::vector<std::uint8_t> frame(states ? options_.frame_bytes() : 0);
+      std::vector<double> observation, state;
+      for (std::int64_t f = frames_.begin_id(); f < frames_.end_id(); ++f) {
+        const std::size_t first = static_cast<std::size_t>((f - frames_.begin_id()) * saved_dim);
+        state.assign(&saved[first], &saved[first] + saved_dim);  // a record never wraps (FifoRing)
+        observation.clear();
+        if (states) {
+          frames_.read(f, frame.data());
+          for (int i = 0; i < options_.state_dim; ++i) {
+            float value;
+            std::memcpy(&value, frame.data() + i * sizeof(float), sizeof(float));
+            observation.push_back(value);
+          }
         }
+        (*complete)(observation, state);
+        if (static_cast<std::int64_t>(state.size()) != dim) {
+          throw std::logic_error(fmt::format("ReplayStore: a completed physics state of {} values; {} expected",
+                                             state.size(), dim));
+        }
+        for (double value : state) physics_.push_back(value);
       }
     }
     check_loaded_references(file);

@@ -142,6 +142,23 @@ void DmcEnv::physics_observation(std::vector<double>& out) const {
   task_->observation(physics_, out);
 }
 
+bool DmcEnv::complete_physics_state(std::vector<double>& state, const std::vector<double>& observation) {
+  if (static_cast<int>(state.size()) != physics_.flat_state_size()) {
+    usage_error("{}: a stored state of {} values to complete; the simulator state has {}", spec_.task, state.size(),
+                physics_.flat_state_size());
+  }
+  physics_.set_flat_state(state.data());  // positions from this state, with this env's model values
+  episode_running_ = false;
+  std::vector<double> values;
+  const bool revealed = !observation.empty() && task_->episode_model_from_observation(physics_, observation, values);
+  if (!revealed) {
+    values.clear();
+    task_->episode_model(physics_, values);
+  }
+  state.insert(state.end(), values.begin(), values.end());
+  return revealed;
+}
+
 void DmcEnv::step_physics(const std::vector<double>& action) {
   validate_action(action);
   task_->apply_action(physics_, action);

@@ -48,6 +48,10 @@ class DmcEnv : public Env, public PhysicsReplay {
   double physics_reward() const override { return task_->reward(physics_); }
   void physics_state(std::vector<double>& out) const override;
   void physics_observation(std::vector<double>& out) const override;
+  // Completes a simulator state an older binary stored without the episode's model values
+  // (Physics::flat_state_size() values): with those `observation`, the state observation taken in
+  // it, reveals (Task::episode_model_from_observation), else with this env's own. True when revealed.
+  bool complete_physics_state(std::vector<double>& state, const std::vector<double>& observation);
   std::vector<std::string> coordinate_names() const override;
 
  private:

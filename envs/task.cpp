@@ -20,4 +20,8 @@ void Task::episode_model(const Physics&, std::vector<double>&) const {}
 
 void Task::set_episode_model(Physics&, const double*) const {}
 
+bool Task::episode_model_from_observation(const Physics&, const std::vector<double>&, std::vector<double>&) const {
+  return false;
+}
+
 }  // namespace skipframe

@@ -52,6 +52,11 @@ class Task {
   // Whether those values change how the simulator steps. When they do not, a replay without them
   // still reaches the recorded states (only its rewards and frames differ). Default: they do.
   virtual bool episode_model_in_dynamics() const { return true; }
+  // The episode_model values a state observation reveals, for `physics` set to the simulator state
+  // it was taken in (with other model values): appended to `out`, or false where it reveals none.
+  // It completes a state an older binary stored without them. Default: none.
+  virtual bool episode_model_from_observation(const Physics& physics, const std::vector<double>& observation,
+                                              std::vector<double>& out) const;
 };
 
 }  // namespace skipframe

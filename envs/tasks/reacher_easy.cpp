@@ -58,6 +58,16 @@ class ReacherEasy : public Task {
   // Contacts are off (reacher.xml): the target is seen and rewarded, never touched.
   bool episode_model_in_dynamics() const override { return false; }
 
+  // to_target is the target's x-y less the finger's, and easy's target size never changes.
+  bool episode_model_from_observation(const Physics& physics, const std::vector<double>& observation,
+                                      std::vector<double>& out) const override {
+    const int nq = physics.model()->nq;
+    if (static_cast<int>(observation.size()) < nq + 2) return false;
+    const double* finger = physics.data()->geom_xpos + 3 * physics.geom_id("finger");
+    out.insert(out.end(), {kBigTargetRadius, observation[nq] + finger[0], observation[nq + 1] + finger[1]});
+    return true;
+  }
+
   void observation(const Physics& physics, std::vector<double>& out) const override {
     // position: qpos (shoulder, wrist); to_target: target - finger in x, y; velocity: qvel.
     const mjModel* m = physics.model();

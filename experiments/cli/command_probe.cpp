@@ -9,7 +9,7 @@
 // the checkpoint once. --scale picks whose spread scales each coordinate (the run's
 // run.probe_scale unless given): with --as-of-env-step and the other choice, the same draws are
 // scored the other way beside what train.csv logged. An older reacher-easy state run, whose stored
-// states lack the target, is probed with its reward errors and held windows left out
+// states lack the target, is probed with the target each frame's observation reveals
 // (docs/probe.md). Reads the run; writes nothing there.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -130,25 +130,37 @@ std::string scale_text(ProbeScale scale) {
   return scale == ProbeScale::D2 ? "spread over every D2 transition drawn from" : "samples' spread";
 }
 
+// How an older run's stored states were completed (load_probe_store).
+enum class StoreCompletion { None, Revealed, EnvValues };
+
 // Loads the checkpoint's store. A run saved before its task kept the episode's model values with the
-// simulator state (reacher-easy's target) is completed with this env's values where they do not enter
-// the dynamics: its states then replay exactly, its rewards and frames do not. True when it was.
-bool load_probe_store(ReplayStore& store, const std::filesystem::path& file, DmcEnv& env) {
+// simulator state (reacher-easy's target) is completed where those values do not enter the dynamics:
+// with the values each frame's observation reveals (to float32 precision), else with this env's own,
+// which leaves its states replaying exactly and its rewards and observations not.
+StoreCompletion load_probe_store(ReplayStore& store, const std::filesystem::path& file, DmcEnv& env) {
   const EnvSpec& spec = env.spec();
   if (spec.episode_model_dim == 0 || spec.episode_model_in_dynamics ||
       spec.observation_kind != ObservationKind::States) {
     store.load(file);
-    return false;
+    return StoreCompletion::None;
   }
-  std::vector<double> state;
-  env.physics_state(state);
-  const std::vector<double> tail(state.end() - spec.episode_model_dim, state.end());
-  if (!store.load_completing_physics(file, tail)) return false;
+  bool every_one_revealed = true;
+  const bool completed = store.load_completing_physics(
+      file, spec.episode_model_dim, [&](const std::vector<double>& observation, std::vector<double>& state) {
+        every_one_revealed = env.complete_physics_state(state, observation) && every_one_revealed;
+      });
+  if (!completed) return StoreCompletion::None;
+  if (every_one_revealed) {
+    spdlog::warn("{} keeps {}'s simulator states without the {} model values each episode sets (an older binary "
+                 "saved it); each is completed with the values its frame's observation reveals, to float32 precision",
+                 file.string(), spec.task, spec.episode_model_dim);
+    return StoreCompletion::Revealed;
+  }
   spdlog::warn("{} keeps {}'s simulator states without the {} model values each episode sets (an older binary "
                "saved it); they do not enter this task's dynamics, so the state errors are exact, but the replayed "
                "rewards and observations are not the episode's: reward_error and the held windows are left out (null)",
                file.string(), spec.task, spec.episode_model_dim);
-  return true;
+  return StoreCompletion::EnvValues;
 }
 
 void add_run_fields(nlohmann::json& json, const ProbeArgs& args, const TrainerSettings& settings) {
@@ -238,14 +250,14 @@ void run_probe_command(const ProbeArgs& args) {
   DmcEnv& env = *loaded.env;
   const Method& method = loaded.method;
   ReplayStore store(trainer_replay_options(settings, env.spec(), method.relabeler->needs()));
-  const bool completed = load_probe_store(store, checkpoint / "replay.bin", env);
+  const StoreCompletion completion = load_probe_store(store, checkpoint / "replay.bin", env);
 
   ProbeOptions options;
   options.samples = args.samples;
   options.pixel_samples = args.pixel_samples;
   options.seed = args.seed;
   options.include_best = !args.no_best;
-  options.episode_model_stored = !completed;
+  options.episode_model_stored = completion != StoreCompletion::EnvValues;
   const ProbeScale logged_scale = parse_probe_scale(settings.probe_scale, "the run's run.probe_scale");
   options.scale = args.scale.empty() ? logged_scale : parse_probe_scale(args.scale, "--scale");
   if (args.every_evaluation) {

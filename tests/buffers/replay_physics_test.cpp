@@ -95,15 +95,19 @@ TEST(ReplayPhysics, StatesSurviveSaveAndLoad) {
 }
 
 // A file whose states lack the task's episode model values (an older binary's layout) loads only
-// when asked to complete them, with exactly the values it is given after each state.
-TEST(ReplayPhysics, AnOlderLayoutsStatesAreCompletedWithTheTailOnlyWhenAsked) {
+// when asked to complete them: each state is handed over with its frame's observation, and what the
+// completion appends is what the store then holds.
+TEST(ReplayPhysics, AnOlderLayoutsStatesAreCompletedFromTheirFramesOnlyWhenAsked) {
   const auto path = std::filesystem::temp_directory_path() / "skipframe_replay_physics_older.bin";
-  ReplayStore older(physics_options(4));
+  ReplayOptions options = testing::state_options(4);
+  options.physics_state_dim = kPhysicsDim;
+  options.d1_capacity = 30;
+  options.d2_capacity = 60;
+  ReplayStore older(options);
   for (int episode = 0; episode < 8; ++episode) testing::feed_episode(older, episode, kEpisodeSteps);  // wrapped
   older.save(path);
-  const std::vector<double> tail = {-1.5, 2.5};
-  ReplayOptions wider = physics_options(4);
-  wider.physics_state_dim = kPhysicsDim + static_cast<int>(tail.size());
+  ReplayOptions wider = options;
+  wider.physics_state_dim = kPhysicsDim + 2;
   ReplayStore plain(wider);
   try {
     plain.load(path);
@@ -111,8 +115,19 @@ TEST(ReplayPhysics, AnOlderLayoutsStatesAreCompletedWithTheTailOnlyWhenAsked) {
   } catch (const UsageError& e) {
     EXPECT_NE(std::string(e.what()).find("physics_state_dim = 3"), std::string::npos) << e.what();
   }
+  // The fixture's observation starts with its episode and step: appended, they name the frame.
+  int completed_states = 0;
+  const ReplayStore::PhysicsCompletion append_episode_and_step = [&](const std::vector<double>& observation,
+                                                                      std::vector<double>& state) {
+    ASSERT_EQ(observation.size(), 4u);
+    ASSERT_EQ(state.size(), static_cast<std::size_t>(kPhysicsDim));
+    state.push_back(observation[0]);
+    state.push_back(observation[1]);
+    ++completed_states;
+  };
   ReplayStore completed(wider);
-  ASSERT_TRUE(completed.load_completing_physics(path, tail));
+  ASSERT_TRUE(completed.load_completing_physics(path, 2, append_episode_and_step));
+  EXPECT_GT(completed_states, 0);
   ASSERT_EQ(completed.d2_size(), older.d2_size());
   ASSERT_GT(completed.d1_size(), 0);
   for (ReplayView view : {ReplayView::D1, ReplayView::D2}) {
@@ -122,19 +137,20 @@ TEST(ReplayPhysics, AnOlderLayoutsStatesAreCompletedWithTheTailOnlyWhenAsked) {
       for (std::int64_t frame : {ids.first, ids.second}) {
         const double* state = completed.physics_state(frame);
         for (int i = 0; i < kPhysicsDim; ++i) EXPECT_EQ(state[i], older.physics_state(frame)[i]);
-        EXPECT_EQ(state[kPhysicsDim], tail[0]);
-        EXPECT_EQ(state[kPhysicsDim + 1], tail[1]);
+        // physics_value(episode, step, 0) = 1000 episode + step
+        EXPECT_EQ(1000.0 * state[kPhysicsDim] + state[kPhysicsDim + 1], state[0]) << "frame " << frame;
       }
     }
   }
-  // The current layout loads as it is, the tail unused; a tail of another length completes nothing.
-  ReplayStore same(physics_options(4));
-  EXPECT_FALSE(same.load_completing_physics(path, tail));
-  EXPECT_EQ(same.physics_state(same.newest_frame_ids(ReplayView::D2, 0).first)[kPhysicsDim - 1],
-            older.physics_state(older.newest_frame_ids(ReplayView::D2, 0).first)[kPhysicsDim - 1]);
-  ReplayStore longer_tail(wider);
-  EXPECT_THROW(longer_tail.load_completing_physics(path, {1.0, 2.0, 3.0}), UsageError);
-  EXPECT_EQ(longer_tail.d2_size(), 0);  // left empty
+  // The current layout loads as it is, completing nothing; another count of missing values is refused.
+  ReplayStore same(options);
+  completed_states = 0;
+  EXPECT_FALSE(same.load_completing_physics(path, 2, append_episode_and_step));
+  EXPECT_EQ(completed_states, 0);
+  EXPECT_EQ(same.d2_size(), older.d2_size());
+  ReplayStore other_count(wider);
+  EXPECT_THROW(other_count.load_completing_physics(path, 3, append_episode_and_step), UsageError);
+  EXPECT_EQ(other_count.d2_size(), 0);  // left empty
   std::filesystem::remove(path);
 }
 

@@ -413,10 +413,12 @@ void drop_episode_model_from_store(const std::string& run, int dropped) {
   testing::relist_checkpoint_file(run, "replay.bin");
 }
 
-// A reacher-easy run saved before its target was kept with the simulator states: the probe still
-// replays it (the target, with contacts off, moves nothing), with the same state errors as the run
-// saved today and no reward errors, which would need the target; resuming it is refused.
-TEST(ProbeCommand, ReacherRunWithoutItsTargetsReplaysItsStatesAndLeavesOutRewards) {
+// A reacher-easy run saved before its target was kept with the simulator states: the probe
+// completes each state with the target its frame's observation reveals (to float32 precision), so
+// it gives the numbers of the run as saved today: the state errors exactly (the target, with
+// contacts off, moves nothing), the rewards and the held windows (the IDM's input there is an
+// observation the probe computes, which holds the target) to rounding. Resuming it is refused.
+TEST(ProbeCommand, ReacherRunWithoutItsTargetsIsCompletedFromItsObservations) {
   const std::string dir = train_short_run("reacher_older", "sac_avg_aux", "", "reacher-easy");
   const auto today = run_skipframe("probe --run " + dir + " --samples 32 --json");
   ASSERT_EQ(today.exit_status, 0) << today.err;
@@ -424,30 +426,32 @@ TEST(ProbeCommand, ReacherRunWithoutItsTargetsReplaysItsStatesAndLeavesOutReward
   const auto older = run_skipframe("probe --run " + dir + " --samples 32 --json");
   ASSERT_EQ(older.exit_status, 0) << older.err;
   EXPECT_NE(older.err.find("without the 3 model values"), std::string::npos) << older.err;
-  EXPECT_NE(older.err.find("reward_error and the held windows are left out"), std::string::npos) << older.err;
+  EXPECT_NE(older.err.find("its frame's observation reveals"), std::string::npos) << older.err;
   const auto now_report = nlohmann::json::parse(today.out);
   const auto old_report = nlohmann::json::parse(older.out);
+  const auto near = [](const nlohmann::json& got, const nlohmann::json& expected) {
+    return std::abs(got.get<double>() - expected.get<double>()) <= 1e-6 + 1e-3 * std::abs(expected.get<double>());
+  };
   int compared = 0;
   for (const char* view : {"candidates", "d1"}) {
     for (const auto& [name, expected] : now_report[view].items()) {
       if (expected.is_null()) continue;
       const auto& got = old_report[view][name];
+      // The IDM reads the stored observations here, not the completed states.
       for (const char* field : {"state_error", "median_state_error", "position_error", "velocity_error"}) {
         EXPECT_EQ(got[field], expected[field]) << view << " " << name << " " << field;
       }
-      EXPECT_TRUE(expected["reward_error"].is_number()) << view << " " << name;
-      EXPECT_TRUE(got["reward_error"].is_null()) << view << " " << name;
+      ASSERT_TRUE(got["reward_error"].is_number()) << view << " " << name;
+      EXPECT_TRUE(near(got["reward_error"], expected["reward_error"])) << view << " " << name;
       ++compared;
     }
   }
   EXPECT_GE(compared, 8);  // recorded, idm, average, best, hold, random; recorded, idm, random on D1
-  // The transfer's D1 and D2 halves too; the held windows need the target (the IDM observes it).
-  for (const char* field : {"d1_state_error", "d2_state_from_best", "d1_action_error", "d2_action_from_best"}) {
-    EXPECT_EQ(old_report["transfer"]["idm"][field], now_report["transfer"]["idm"][field]) << field;
-  }
-  EXPECT_TRUE(now_report["transfer"]["idm"]["held_state_error"].is_number());
-  EXPECT_TRUE(old_report["transfer"]["idm"]["held_state_error"].is_null());
   EXPECT_EQ(old_report["candidates"]["recorded"]["state_error"].get<double>(), 0.0);
+  for (const char* field : {"d1_state_error", "d2_state_from_best", "held_state_error", "held_action_error"}) {
+    ASSERT_TRUE(old_report["transfer"]["idm"][field].is_number()) << field;
+    EXPECT_TRUE(near(old_report["transfer"]["idm"][field], now_report["transfer"]["idm"][field])) << field;
+  }
   std::filesystem::remove(std::filesystem::path(dir) / "summary.json");  // else there is nothing to resume
   const auto resumed = run_skipframe("train --resume " + dir);
   EXPECT_EQ(resumed.exit_status, 2);

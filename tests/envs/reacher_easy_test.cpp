@@ -3,7 +3,9 @@
 // reward on constructed states.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "envs/dmc_env.h"
 
@@ -174,6 +176,43 @@ TEST(ReacherEasy, TargetIsVisible) {
   const std::vector<std::uint8_t> as_dm_control = env->render();
   m->geom_rgba[4 * env->physics().geom_id("target") + 3] = 0.0f;
   EXPECT_NE(env->render(), as_dm_control);
+}
+
+// A state stored without the target (an older binary's layout) is completed with the target its
+// observation reveals: from the float32 observation the store keeps, to float32 precision, on
+// every step of an episode; another env's target would not do. finger-spin's damping is in no
+// observation, and it enters the dynamics: none is revealed, and the env's own values are used.
+TEST(ReacherEasy, AStateStoredWithoutItsTargetIsCompletedFromItsObservation) {
+  const auto env = make_env(kTask, EnvOptions{});
+  const auto other = make_env(kTask, EnvOptions{});  // the probe's env: another episode's target, or none
+  EXPECT_FALSE(env->spec().episode_model_in_dynamics);
+  EXPECT_EQ(env->spec().episode_model_dim, 3);
+  const int flat = env->physics().flat_state_size();
+  TimeStep step = env->reset(9);
+  double largest = 0.0;
+  for (int t = 0; t < 200; ++t) {
+    step = env->step({std::sin(0.1 * t), std::cos(0.07 * t)});
+    std::vector<double> observation;
+    for (double value : step.state) observation.push_back(static_cast<float>(value));
+    std::vector<double> state(step.physics.begin(), step.physics.begin() + flat);
+    ASSERT_TRUE(other->complete_physics_state(state, observation));
+    ASSERT_EQ(state.size(), step.physics.size());
+    for (int i = 0; i < flat; ++i) EXPECT_EQ(state[i], step.physics[i]);
+    EXPECT_EQ(state[flat], step.physics[flat]);  // the size
+    for (int i = flat + 1; i < flat + 3; ++i) largest = std::max(largest, std::abs(state[i] - step.physics[i]));
+  }
+  EXPECT_LT(largest, 1e-7);  // float32 rounding of to_target, values below 0.5
+  // The store's other values (other's own target) would be far off: the completion did not copy them.
+  std::vector<double> own;
+  other->physics_state(own);
+  EXPECT_GT(std::abs(own[flat + 1] - step.physics[flat + 1]) + std::abs(own[flat + 2] - step.physics[flat + 2]), 1e-3);
+
+  const auto finger = make_env("finger-spin", EnvOptions{});
+  EXPECT_TRUE(finger->spec().episode_model_in_dynamics);
+  const TimeStep spun = finger->reset(4);
+  std::vector<double> bare(spun.physics.begin(), spun.physics.begin() + finger->physics().flat_state_size());
+  EXPECT_FALSE(finger->complete_physics_state(bare, spun.state));
+  EXPECT_EQ(static_cast<int>(bare.size()), finger->spec().physics_state_dim);
 }
 
 }  // namespace
