@@ -62,6 +62,23 @@ void fill_uniform(ReplayStore& store, DmcEnv& env, int k, int episodes, std::uin
   fill(store, env, k, episodes, [&] { return std::vector<double>{uniform(generator)}; });
 }
 
+// Two episodes of cartpole, each holding one action throughout (0.5, then -0.25: exactly
+// representable in float32, as the store keeps actions).
+void fill_one_action_per_episode(ReplayStore& store, DmcEnv& env, int k) {
+  const std::vector<double> constants = {0.5, -0.25};
+  std::size_t episode = 0;
+  int steps_in_episode = 0;
+  const int agent_steps_per_episode = (env.spec().episode_steps + k - 1) / k;
+  fill(store, env, k, 2, [&] {
+    if (steps_in_episode == agent_steps_per_episode) {
+      steps_in_episode = 0;
+      ++episode;
+    }
+    ++steps_in_episode;
+    return std::vector<double>{constants[episode]};
+  });
+}
+
 TEST(PseudoActionProbe, ConstantActionReproducesItsOwnRolloutExactly) {
   auto env = make_env("cheetah-run", EnvOptions{});
   env->reset(3);
@@ -83,21 +100,9 @@ TEST(PseudoActionProbe, HeldActionsGiveZeroErrorForRecordedHoldAndAverage) {
   auto env = make_env("cartpole-swingup", EnvOptions{});
   const int k = 4;
   ReplayStore store(probe_store_options(env->spec(), k));
-  // One constant per episode, exactly representable in float32 (the store keeps float32 actions):
-  // every window's two actions are equal, so the recorded sequence, the held action and the
+  // Every window's two actions are equal, so the recorded sequence, the held action and the
   // window average are all the same action.
-  std::vector<double> constants = {0.5, -0.25};
-  std::size_t episode = 0;
-  int steps_in_episode = 0;
-  const int agent_steps_per_episode = (env->spec().episode_steps + k - 1) / k;
-  fill(store, *env, k, 2, [&] {
-    if (steps_in_episode == agent_steps_per_episode) {
-      steps_in_episode = 0;
-      ++episode;
-    }
-    ++steps_in_episode;
-    return std::vector<double>{constants[episode]};
-  });
+  fill_one_action_per_episode(store, *env, k);
   ModelFreeAgent agent;
   ProbeOptions options;
   options.samples = 200;
@@ -373,18 +378,7 @@ TEST(PseudoActionProbe, HeldWindowOfAConstantWindowEndsInTheRecordedObservation)
   auto env = make_env("cartpole-swingup", EnvOptions{});
   const int k = 4;
   ReplayStore store(probe_store_options(env->spec(), k));
-  const std::vector<double> constants = {0.5, -0.25};
-  std::size_t episode = 0;
-  int steps_in_episode = 0;
-  const int agent_steps_per_episode = (env->spec().episode_steps + k - 1) / k;
-  fill(store, *env, k, 2, [&] {
-    if (steps_in_episode == agent_steps_per_episode) {
-      steps_in_episode = 0;
-      ++episode;
-    }
-    ++steps_in_episode;
-    return std::vector<double>{constants[episode]};
-  });
+  fill_one_action_per_episode(store, *env, k);
   FirstActionIdmAgent agent;
   ProbeOptions options;
   options.samples = 100;
