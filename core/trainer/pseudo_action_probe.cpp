@@ -344,13 +344,19 @@ void probe_held(ReplayStore& store, PhysicsReplay& env, Agent& agent, const Prob
   const int a = spec.action_dim;
   const int qpos = spec.physics_qpos_dim, qvel = spec.physics_qvel_dim;
   const int width = samples.batch.channels;  // one frame a stack: the observation's length
+  // The batch describes the held windows: one action throughout, their own end and rewards.
   TransitionBatch held_batch = samples.batch;
+  held_batch.window_second_actions = held_batch.window_first_actions;
+  std::fill(held_batch.window_first_weights.begin(), held_batch.window_first_weights.end(), 1.0f);
+  held_batch.stored_labels.clear();
   std::vector<std::vector<double>> starts(n), ends(n);
   std::vector<double> observation;
   for (int i = 0; i < n; ++i) {
     const double* start = store.physics_state(samples.frames[i].first);
     starts[i].assign(start, start + store.options().physics_state_dim);
-    replay_window(env, starts[i], held(row_of(samples.batch.window_first_actions, i, a), k), ends[i]);
+    double reward = 0.0;
+    replay_window(env, starts[i], held(row_of(samples.batch.window_first_actions, i, a), k), ends[i], &reward);
+    held_batch.rewards[i] = static_cast<float>(reward);
     env.physics_observation(observation);
     if (static_cast<int>(observation.size()) != width) {
       throw std::logic_error(fmt::format("probe: an observation of {} values for a batch of {}", observation.size(), width));
@@ -581,7 +587,10 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, PhysicsReplay& env, Agent& 
   }
   if (!options.episode_model_stored) {
     for (auto* view : {&result.candidates, &result.d1_candidates}) {
-      for (auto& entry : *view) entry.second.reward_error = std::nan("");
+      for (auto& entry : *view) {
+        entry.second.reward_error = std::nan("");
+        entry.second.pixel_error.reset();  // the frames would draw other model values
+      }
     }
   }
   return result;

@@ -80,8 +80,8 @@ struct ProbeOptions {
   ProbeScale scale = ProbeScale::Samples;
   // false: the store's simulator states lack the episode's model values (an older binary's
   // layout, completed with other values: EnvSpec::episode_model_in_dynamics is false). The states
-  // replay exactly, the rewards and observations do not: every reward_error is NaN, and the held
-  // windows (LabelTransfer) are not measured.
+  // replay exactly, the rewards, observations and frames do not: every reward_error is NaN, no
+  // pixel_error is given, and the held windows (LabelTransfer) are not measured.
   bool episode_model_stored = true;
 };
 

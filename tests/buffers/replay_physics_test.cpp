@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <stdexcept>
 
 #include "buffers/replay_store.h"
 #include "core/util/errors.h"
@@ -148,9 +149,21 @@ TEST(ReplayPhysics, AnOlderLayoutsStatesAreCompletedFromTheirFramesOnlyWhenAsked
   EXPECT_FALSE(same.load_completing_physics(path, 2, append_episode_and_step));
   EXPECT_EQ(completed_states, 0);
   EXPECT_EQ(same.d2_size(), older.d2_size());
-  ReplayStore other_count(wider);
-  EXPECT_THROW(other_count.load_completing_physics(path, 3, append_episode_and_step), UsageError);
-  EXPECT_EQ(other_count.d2_size(), 0);  // left empty
+  // A failed load leaves the store empty, whatever it held: another count of missing values, or
+  // a completion that appends another count.
+  ReplayStore failed(wider);
+  ASSERT_TRUE(failed.load_completing_physics(path, 2, append_episode_and_step));
+  ASSERT_GT(failed.d2_size(), 0);
+  EXPECT_THROW(failed.load_completing_physics(path, 3, append_episode_and_step), UsageError);
+  EXPECT_EQ(failed.d1_size(), 0);
+  EXPECT_EQ(failed.d2_size(), 0);
+  ASSERT_TRUE(failed.load_completing_physics(path, 2, append_episode_and_step));
+  const ReplayStore::PhysicsCompletion one_short = [](const std::vector<double>&, std::vector<double>& state) {
+    state.push_back(0.0);
+  };
+  EXPECT_THROW(failed.load_completing_physics(path, 2, one_short), std::logic_error);
+  EXPECT_EQ(failed.d1_size(), 0);
+  EXPECT_EQ(failed.d2_size(), 0);
   std::filesystem::remove(path);
 }
 

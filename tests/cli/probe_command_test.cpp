@@ -448,7 +448,10 @@ TEST(ProbeCommand, ReacherRunWithoutItsTargetsIsCompletedFromItsObservations) {
   }
   EXPECT_GE(compared, 8);  // recorded, idm, average, best, hold, random; recorded, idm, random on D1
   EXPECT_EQ(old_report["candidates"]["recorded"]["state_error"].get<double>(), 0.0);
-  for (const char* field : {"d1_state_error", "d2_state_from_best", "held_state_error", "held_action_error"}) {
+  for (const char* field : {"d1_state_error", "d2_state_from_best", "d1_action_error", "d2_action_from_best"}) {
+    EXPECT_EQ(old_report["transfer"]["idm"][field], now_report["transfer"]["idm"][field]) << field;
+  }
+  for (const char* field : {"held_state_error", "held_action_error"}) {
     ASSERT_TRUE(old_report["transfer"]["idm"][field].is_number()) << field;
     EXPECT_TRUE(near(old_report["transfer"]["idm"][field], now_report["transfer"]["idm"][field])) << field;
   }

@@ -350,6 +350,9 @@ TEST(PseudoActionProbe, HeldWindowsScoreTheHeldActionAtZeroFromTheirOwnEndState)
   ASSERT_EQ(windows.size(), 2u);
   EXPECT_EQ(windows[1]->obs_states, windows[0]->obs_states);            // the same starts
   EXPECT_NE(windows[1]->next_obs_states, windows[0]->next_obs_states);  // other ends
+  // and one action throughout
+  EXPECT_EQ(windows[1]->window_second_actions, windows[0]->window_first_actions);
+  for (float weight : windows[1]->window_first_weights) EXPECT_EQ(weight, 1.0f);
 
   // Without the transfer, no held windows are labelled; the candidates are unchanged.
   FirstActionIdmAgent quiet;
@@ -367,6 +370,7 @@ TEST(PseudoActionProbe, HeldWindowsScoreTheHeldActionAtZeroFromTheirOwnEndState)
   completed.episode_model_stored = false;
   const ProbeResult older = probe_pseudo_actions(store, *env, unstored, completed);
   EXPECT_FALSE(older.transfer.at("idm").held_state_error.has_value());
+  EXPECT_FALSE(older.transfer.at("idm").held_action_error.has_value());
   EXPECT_TRUE(std::isnan(older.candidates.at("recorded").reward_error));
   EXPECT_TRUE(std::isnan(older.d1_candidates.at("recorded").reward_error));
   EXPECT_EQ(older.candidates.at("best").state_error, result.candidates.at("best").state_error);
@@ -386,6 +390,7 @@ TEST(PseudoActionProbe, HeldWindowOfAConstantWindowEndsInTheRecordedObservation)
   const std::vector<const TransitionBatch*> windows = window_batches(agent);
   ASSERT_EQ(windows.size(), 2u);
   EXPECT_EQ(windows[1]->next_obs_states, windows[0]->next_obs_states);
+  EXPECT_EQ(windows[1]->rewards, windows[0]->rewards);  // the held window's own rewards, replayed
   EXPECT_EQ(*result.transfer.at("idm").held_state_error, 0.0);
 }
 
