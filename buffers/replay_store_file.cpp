@@ -10,7 +10,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -184,19 +183,15 @@ bool ReplayStore::load_file(const std::filesystem::path& path, int missing, cons
       physics_.reset(frames_.begin_id() * dim);
       physics_.reserve(static_cast<std::size_t>((frames_.end_id() - frames_.begin_id()) * dim));
       const bool states = options_.observation_kind == ObservationKind::States;
-      std::vector<std::uint8_t> frame(states ? options_.frame_bytes() : 0);
+      std::vector<float> frame(states ? options_.state_dim : 0);  // a state frame's float32 values, as gather reads them
       std::vector<double> observation, state;
       for (std::int64_t f = frames_.begin_id(); f < frames_.end_id(); ++f) {
         const std::size_t first = static_cast<std::size_t>((f - frames_.begin_id()) * saved_dim);
         state.assign(&saved[first], &saved[first] + saved_dim);  // a record never wraps (FifoRing)
         observation.clear();
         if (states) {
-          frames_.read(f, frame.data());
-          for (int i = 0; i < options_.state_dim; ++i) {
-            float value;
-            std::memcpy(&value, frame.data() + i * sizeof(float), sizeof(float));
-            observation.push_back(value);
-          }
+          frames_.read(f, reinterpret_cast<std::uint8_t*>(frame.data()));
+          observation.assign(frame.begin(), frame.end());
         }
         (*complete)(observation, state);
         if (static_cast<std::int64_t>(state.size()) != dim) {

@@ -88,6 +88,19 @@ std::vector<double> coordinate_scales(const std::vector<const double*>& states, 
   return scale;
 }
 
+// Root mean square over the qpos and qvel coordinates of (reached - target) / scale.
+double rms_state_error(const std::vector<double>& reached, const double* target, const std::vector<double>& scale, int qpos,
+                       int qvel) {
+  return std::sqrt(squared_window_error(reached, target, scale.data(), qpos, qvel).total / (qpos + qvel));
+}
+
+// Root mean square over action dimensions of x - y.
+double rms_action_distance(const std::vector<double>& x, const std::vector<double>& y) {
+  double squared = 0.0;
+  for (std::size_t d = 0; d < x.size(); ++d) squared += (x[d] - y[d]) * (x[d] - y[d]);
+  return std::sqrt(squared / static_cast<double>(x.size()));
+}
+
 // Scores the candidates of one view over its samples: each candidate's sequences are replayed
 // from the samples' start states and compared with their recorded end states.
 class ViewScorer {
@@ -177,9 +190,7 @@ class ViewScorer {
   double reached_distance(std::size_t a, std::size_t b, const std::vector<double>& scale) const {
     double total = 0.0;
     for (std::size_t i = 0; i < frames_.size(); ++i) {
-      const SquaredWindowError squared =
-          squared_window_error(kept_reached_[a][i], kept_reached_[b][i].data() + 1, scale.data(), qpos_, qvel_);
-      total += std::sqrt(squared.total / (qpos_ + qvel_));
+      total += rms_state_error(kept_reached_[a][i], kept_reached_[b][i].data() + 1, scale, qpos_, qvel_);
     }
     return total / static_cast<double>(frames_.size());
   }
@@ -188,9 +199,7 @@ class ViewScorer {
   double state_error_in(std::size_t c, const std::vector<double>& scale) const {
     double total = 0.0;
     for (std::size_t i = 0; i < frames_.size(); ++i) {
-      const SquaredWindowError squared =
-          squared_window_error(kept_reached_[c][i], target(static_cast<int>(i)), scale.data(), qpos_, qvel_);
-      total += std::sqrt(squared.total / (qpos_ + qvel_));
+      total += rms_state_error(kept_reached_[c][i], target(static_cast<int>(i)), scale, qpos_, qvel_);
     }
     return total / static_cast<double>(frames_.size());
   }
@@ -199,13 +208,7 @@ class ViewScorer {
   // b's): of two constant labels, how far apart they are.
   double action_distance(std::size_t a, std::size_t b) const {
     double total = 0.0;
-    for (std::size_t i = 0; i < frames_.size(); ++i) {
-      const std::vector<double>& x = kept_action_[a][i];
-      const std::vector<double>& y = kept_action_[b][i];
-      double squared = 0.0;
-      for (std::size_t d = 0; d < x.size(); ++d) squared += (x[d] - y[d]) * (x[d] - y[d]);
-      total += std::sqrt(squared / static_cast<double>(x.size()));
-    }
+    for (std::size_t i = 0; i < frames_.size(); ++i) total += rms_action_distance(kept_action_[a][i], kept_action_[b][i]);
     return total / static_cast<double>(frames_.size());
   }
 
@@ -349,13 +352,14 @@ void probe_held(ReplayStore& store, PhysicsReplay& env, Agent& agent, const Prob
   held_batch.window_second_actions = held_batch.window_first_actions;
   std::fill(held_batch.window_first_weights.begin(), held_batch.window_first_weights.end(), 1.0f);
   held_batch.stored_labels.clear();
-  std::vector<std::vector<double>> starts(n), ends(n);
+  std::vector<std::vector<double>> starts(n), ends(n), rights(n);
   std::vector<double> observation;
   for (int i = 0; i < n; ++i) {
     const double* start = store.physics_state(samples.frames[i].first);
     starts[i].assign(start, start + store.options().physics_state_dim);
+    rights[i] = row_of(samples.batch.window_first_actions, i, a);
     double reward = 0.0;
-    replay_window(env, starts[i], held(row_of(samples.batch.window_first_actions, i, a), k), ends[i], &reward);
+    replay_window(env, starts[i], held(rights[i], k), ends[i], &reward);
     held_batch.rewards[i] = static_cast<float>(reward);
     env.physics_observation(observation);
     if (static_cast<int>(observation.size()) != width) {
@@ -372,13 +376,9 @@ void probe_held(ReplayStore& store, PhysicsReplay& env, Agent& agent, const Prob
     double state_total = 0.0, action_total = 0.0;
     for (int i = 0; i < n; ++i) {
       const std::vector<double> label = row_of(copy.actions, i, a);
-      const std::vector<double> right = row_of(samples.batch.window_first_actions, i, a);
       replay_window(env, starts[i], held(label, k), reached);
-      const SquaredWindowError squared = squared_window_error(reached, ends[i].data() + 1, samples.scale.data(), qpos, qvel);
-      state_total += std::sqrt(squared.total / (qpos + qvel));
-      double squared_action = 0.0;
-      for (int d = 0; d < a; ++d) squared_action += (label[d] - right[d]) * (label[d] - right[d]);
-      action_total += std::sqrt(squared_action / a);
+      state_total += rms_state_error(reached, ends[i].data() + 1, samples.scale, qpos, qvel);
+      action_total += rms_action_distance(label, rights[i]);
     }
     entry->second.held_state_error = state_total / n;
     entry->second.held_action_error = action_total / n;
