@@ -163,7 +163,7 @@ ChosenCostTable choose_cost_table(const std::string& costs_option, const CostTab
   }
 
   note(fmt::format("no cost table measured on this machine by this binary yet: measuring one for the estimates "
-                   "(`{}`, 1-3 minutes, once{})",
+                   "(`{}`, 1-3 minutes, once{}); `--costs shipped` estimates from the project's table instead",
                    kQuickCommand, directory ? "; cached in " + directory->string() : ""));
   CostTable measured;
   try {

@@ -1,11 +1,12 @@
 // `skipframe report DIR... [--at 100000,500000] [--markdown] [--reference CSV ...]
-// [--by KEY ...] [--cost|--probe|--improvement|--iqm]`: a table of eval return at given env steps (by default the
+// [--by KEY ...] [--cost|--probe|--improvement|--iqm|--transfer FILE]`: a table of eval return at given env steps (by default the
 // runs' last evaluation step and a few earlier ones), mean ± std over seeds, one row per task and
 // method; with --cost, the runs' wall time per 1e5 training iterations instead (Table 1,
 // cost_report.h), leaving out the runs too short to measure; with --probe, the pseudo-action
 // probe's errors at those steps, on D2 and on D1 (probe_report.h; --probe-error picks the errors); with --improvement, how often a run of one method
 // beats a run of another (improvement_report.h); with --iqm, each method's interquartile mean of
-// normalised returns across tasks (iqm_report.h). --by separates the runs of a method by a setting's
+// normalised returns across tasks (iqm_report.h); with --transfer FILE, the probe files' D1-to-D2
+// transfer of each label (transfer_report.h). --by separates the runs of a method by a setting's
 // value (run_results.h, group_runs).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -19,6 +20,7 @@
 #include "experiments/report/iqm_report.h"
 #include "experiments/report/probe_report.h"
 #include "experiments/report/report_table.h"
+#include "experiments/report/transfer_report.h"
 
 namespace skipframe {
 namespace {
@@ -35,6 +37,7 @@ struct ReportArgs {
   std::vector<std::string> probe_errors;  // with --probe: which errors (probe_error_kinds())
   bool improvement = false;
   bool iqm = false;
+  std::string transfer;  // with --transfer: the probe file's name in each run directory
 };
 
 void run_report(const ReportArgs& args) {
@@ -50,6 +53,10 @@ void run_report(const ReportArgs& args) {
   std::vector<std::int64_t> steps;
   if (args.at_given) steps = parse_env_step_list(args.at, "--at");
   const std::vector<CurveGroup> runs = group_runs(load_runs({args.paths.begin(), args.paths.end()}), args.by);
+  if (!args.transfer.empty()) {
+    fmt::print("{}", transfer_report_table(runs, args.transfer, args.markdown));
+    return;
+  }
   if (!args.at_given) steps = default_report_steps(runs);
   if (args.probe) {
     fmt::print("{}", probe_report_table(runs, steps, args.markdown, args.probe_errors));
@@ -99,6 +106,10 @@ void add_report_command(CLI::App& app) {
   command->add_flag("--iqm", args->iqm,
                     "Print each method's interquartile mean of normalised returns (return / the task's maximum) "
                     "across tasks at those steps, with a 95% stratified bootstrap interval, instead");
+  command->add_option("--transfer", args->transfer,
+                      "Print each label's transfer from D1 to D2 (its D1, held-window and D2 errors, in states and "
+                      "in actions) from this probe file in each run directory (`skipframe probe --run DIR --json > "
+                      "DIR/FILE`) instead; runs without it are named on stderr and left out");
   auto* cost = command->get_option("--cost");
   auto* probe = command->get_option("--probe");
   auto* improvement = command->get_option("--improvement");
@@ -106,6 +117,8 @@ void add_report_command(CLI::App& app) {
   cost->excludes(probe)->excludes(improvement)->excludes(iqm);
   probe->excludes(improvement)->excludes(iqm);
   improvement->excludes(iqm);
+  auto* transfer = command->get_option("--transfer");
+  for (auto* other : {cost, probe, improvement, iqm, at}) transfer->excludes(other);  // one checkpoint a file: no steps
   command->get_option("--by")->excludes(cost);  // the cost table groups by task, method and variant alone
   command->callback([args, at] {
     args->at_given = at->count() > 0;

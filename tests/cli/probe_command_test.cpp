@@ -1,5 +1,6 @@
 // `skipframe probe --run DIR`, run as a user runs it, on short state runs: the JSON table, the
 // IDM candidate only where the agent has one, and a clear refusal for runs it cannot probe.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "core/trainer/pseudo_action_probe.h"
@@ -94,6 +95,41 @@ TEST(ProbeCommand, SacIdmRunGivesEveryCandidate) {
   const auto no_best = run_skipframe("probe --run " + dir + " --samples 64 --no-best --json");
   ASSERT_EQ(no_best.exit_status, 0) << no_best.err;
   EXPECT_TRUE(nlohmann::json::parse(no_best.out)["transfer"].is_null()) << no_best.out;
+
+  // report --transfer reads the probe file kept in the run directory: one seed, its own numbers.
+  std::ofstream(dir + "/probe-64.json") << result.out;
+  const auto transferred = run_skipframe("report " + dir + " --transfer probe-64.json --markdown");
+  ASSERT_EQ(transferred.exit_status, 0) << transferred.err;
+  const auto cell = [](const nlohmann::json& value) { return fmt::format("{:.3g}", value.get<double>()); };
+  const auto ratio = [&](const char* over, const char* under) {
+    return fmt::format("{:.2f}×", transfer[over].get<double>() / transfer[under].get<double>());
+  };
+  std::vector<std::vector<std::string>> rows;  // the states row, then the actions row, cell by cell
+  std::istringstream lines(transferred.out);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("| cartpole-swingup", 0) != 0) continue;
+    std::vector<std::string> cells;
+    std::istringstream split(line.substr(1));
+    for (std::string text; std::getline(split, text, '|');) {
+      const auto first = text.find_first_not_of(' ');
+      cells.push_back(first == std::string::npos ? "" : text.substr(first, text.find_last_not_of(' ') - first + 1));
+    }
+    rows.push_back(cells);
+  }
+  ASSERT_EQ(rows.size(), 2u) << transferred.out;
+  const std::vector<std::string> states = {"cartpole-swingup", "sac_idm", "idm", "1", cell(transfer["d1_state_error"]),
+                                           cell(transfer["held_state_error"]), cell(transfer["d2_state_from_best"]),
+                                           ratio("held_state_error", "d1_state_error"),
+                                           ratio("d2_state_from_best", "d1_state_error"),
+                                           ratio("d2_state_from_best", "held_state_error")};
+  for (std::size_t c = 0; c < states.size(); ++c) EXPECT_EQ(rows[0].at(c), states[c]) << c << transferred.out;
+  EXPECT_EQ(rows[1].at(4), cell(transfer["d1_action_error"])) << transferred.out;
+  EXPECT_EQ(rows[1].at(6), cell(transfer["d2_action_from_best"])) << transferred.out;
+  // One checkpoint a file: no env steps to pick; and a file no run has is named.
+  EXPECT_EQ(run_skipframe("report " + dir + " --transfer probe-64.json --at 600").exit_status, 2);
+  const auto missing = run_skipframe("report " + dir + " --transfer probe-1024.json");
+  EXPECT_EQ(missing.exit_status, 2);
+  EXPECT_NE(missing.err.find("no run here has probe-1024.json"), std::string::npos) << missing.err;
 
   // report --probe: the trainer's probe at its final evaluation (env step 600), one seed; a step
   // the run has not reached has no value.

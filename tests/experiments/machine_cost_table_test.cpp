@@ -77,6 +77,7 @@ TEST(MachineCostTable, MeasuresOnceThenEstimatesFromTheCachedTable) {
   EXPECT_NE(first.source.find("just now"), std::string::npos) << first.source;
   ASSERT_EQ(notes.size(), 1u);
   EXPECT_NE(notes[0].find("measuring one"), std::string::npos) << notes[0];
+  EXPECT_NE(notes[0].find("`--costs shipped`"), std::string::npos) << "names the way not to wait: " << notes[0];
 
   notes.clear();
   const ChosenCostTable second = choose_cost_table("", measurer.function(), note);
