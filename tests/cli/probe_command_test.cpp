@@ -17,6 +17,7 @@
 
 #include "program_runner.h"
 #include "tests/checkpoint_relisting.h"
+#include "tests/report_test_support.h"
 
 namespace skipframe {
 namespace {
@@ -104,18 +105,8 @@ TEST(ProbeCommand, SacIdmRunGivesEveryCandidate) {
   const auto ratio = [&](const char* over, const char* under) {
     return fmt::format("{:.2f}×", transfer[over].get<double>() / transfer[under].get<double>());
   };
-  std::vector<std::vector<std::string>> rows;  // the states row, then the actions row, cell by cell
-  std::istringstream lines(transferred.out);
-  for (std::string line; std::getline(lines, line);) {
-    if (line.rfind("| cartpole-swingup", 0) != 0) continue;
-    std::vector<std::string> cells;
-    std::istringstream split(line.substr(1));
-    for (std::string text; std::getline(split, text, '|');) {
-      const auto first = text.find_first_not_of(' ');
-      cells.push_back(first == std::string::npos ? "" : text.substr(first, text.find_last_not_of(' ') - first + 1));
-    }
-    rows.push_back(cells);
-  }
+  // The states row, then the actions row, cell by cell.
+  const auto rows = testing::markdown_rows(transferred.out, "cartpole-swingup");
   ASSERT_EQ(rows.size(), 2u) << transferred.out;
   const std::vector<std::string> states = {"cartpole-swingup", "sac_idm", "idm", "1", cell(transfer["d1_state_error"]),
                                            cell(transfer["held_state_error"]), cell(transfer["d2_state_from_best"]),

@@ -10,6 +10,7 @@
 
 #include "core/util/errors.h"
 #include "experiments/report/reference_curves.h"
+#include "tests/report_test_support.h"
 #include "tests/run_directory_writer.h"
 
 namespace skipframe {
@@ -19,12 +20,7 @@ namespace fs = std::filesystem;
 using testing::FakeRun;
 using testing::write_fake_run;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("skipframe_results_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path fresh_dir(const std::string& name) { return testing::fresh_directory("skipframe_results_" + name); }
 
 FakeRun seed_run(std::int64_t seed, std::vector<std::pair<std::int64_t, double>> evaluations) {
   FakeRun run;
@@ -42,14 +38,7 @@ fs::path three_seed_sweep(const std::string& name) {
   return dir;
 }
 
-std::string message_of(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const UsageError& e) {
-    return e.what();
-  }
-  return "(no UsageError)";
-}
+std::string message_of(const std::function<void()>& action) { return testing::usage_error_message(action); }
 
 TEST(RunResults, LoadsConfigKeysAndTheEvalCurve) {
   const fs::path dir = fresh_dir("load");

@@ -6,9 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <sstream>
 
-#include "core/util/errors.h"
+#include "tests/report_test_support.h"
 #include "tests/run_directory_writer.h"
 
 namespace skipframe {
@@ -18,12 +17,7 @@ namespace fs = std::filesystem;
 using testing::FakeRun;
 using testing::write_fake_run;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("skipframe_transfer_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path fresh_dir(const std::string& name) { return testing::fresh_directory("skipframe_transfer_" + name); }
 
 // A finished state run of `method` on cartpole-swingup, seed `seed`.
 fs::path write_run(const fs::path& sweep, const std::string& method, std::int64_t seed) {
@@ -50,31 +44,6 @@ void write_probe(const fs::path& file, double d1_state, const std::string& held_
 
 std::vector<CurveGroup> runs_in(const fs::path& dir) { return group_runs(load_runs({dir})); }
 
-// The rows of the Markdown tables that start with `first`, cell by cell (states, then actions).
-std::vector<std::vector<std::string>> rows_of(const std::string& text, const std::string& first) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream lines(text);
-  for (std::string line; std::getline(lines, line);) {
-    if (line.rfind("| " + first, 0) != 0) continue;
-    std::vector<std::string> cells;
-    std::istringstream split(line.substr(1));
-    for (std::string cell; std::getline(split, cell, '|');) {
-      const auto begin = cell.find_first_not_of(' ');
-      cells.push_back(begin == std::string::npos ? "" : cell.substr(begin, cell.find_last_not_of(' ') - begin + 1));
-    }
-    rows.push_back(cells);
-  }
-  return rows;
-}
-
-std::string message_of(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const UsageError& e) {
-    return e.what();
-  }
-  return "(no UsageError)";
-}
 
 TEST(TransferReport, MeansOverSeedsRatiosPerSeedAndTheSwitchingShare) {
   const fs::path dir = fresh_dir("means");
@@ -85,7 +54,7 @@ TEST(TransferReport, MeansOverSeedsRatiosPerSeedAndTheSwitchingShare) {
   write_probe(write_run(dir, "sac_avg_aux", 2) / "probe.json", 0.2, "0.22", 0.5, 0.5, "0.5", 0.6);
   write_run(dir, "sac_avg_aux", 3);  // not probed: left out
   const std::string text = transfer_report_table(runs_in(dir), "probe.json", true);
-  const auto rows = rows_of(text, "cartpole-swingup");
+  const auto rows = testing::markdown_rows(text, "cartpole-swingup");
   ASSERT_EQ(rows.size(), 2u) << text;
   const std::vector<std::string> states = {"cartpole-swingup", "sac_avg_aux", "idm", "2", "0.15", "0.17", "0.35",
                                            "1.10-1.20×", "2.00-2.50×", "1.67-2.27×", "90%"};
@@ -107,7 +76,7 @@ TEST(TransferReport, SeedsWithoutHeldWindowsAreCountedAndNoGapHasNoShare) {
   // above D2 (0.3 against 0.25 of a 0.05 gap), which splits nothing either.
   write_probe(write_run(dir, "sac_avg_aux", 1) / "probe.json", 0.2, "0.2", 0.1, 0.2, "0.3", 0.25);
   const std::string text = transfer_report_table(runs_in(dir), "probe.json", true);
-  const auto rows = rows_of(text, "cartpole-swingup");
+  const auto rows = testing::markdown_rows(text, "cartpole-swingup");
   ASSERT_EQ(rows.size(), 4u) << text;  // two groups, states and actions
   const auto row = [&](const std::string& method) {
     for (const auto& cells : rows)
@@ -134,26 +103,26 @@ TEST(TransferReport, SeedsWithoutHeldWindowsAreCountedAndNoGapHasNoShare) {
 TEST(TransferReport, RefusesWhatCannotBeReadNamingIt) {
   const fs::path none = fresh_dir("none");
   write_run(none, "sac_idm", 1);
-  EXPECT_NE(message_of([&] { transfer_report_table(runs_in(none), "probe.json", false); })
+  EXPECT_NE(testing::usage_error_message([&] { transfer_report_table(runs_in(none), "probe.json", false); })
                 .find("no run here has probe.json; `skipframe probe --run DIR --json > DIR/probe.json`"),
             std::string::npos);
 
   const fs::path scales = fresh_dir("scales");
   write_probe(write_run(scales, "sac_idm", 1) / "probe.json", 0.1, "0.1", 0.2, 0.1, "0.1", 0.2, "samples");
   write_probe(write_run(scales, "sac_idm", 2) / "probe.json", 0.1, "0.1", 0.2, 0.1, "0.1", 0.2, "d2");
-  const std::string mixed = message_of([&] { transfer_report_table(runs_in(scales), "probe.json", false); });
+  const std::string mixed = testing::usage_error_message([&] { transfer_report_table(runs_in(scales), "probe.json", false); });
   EXPECT_NE(mixed.find("in the samples scale"), std::string::npos) << mixed;
   EXPECT_NE(mixed.find("in the d2 scale"), std::string::npos) << mixed;
 
   const fs::path bad = fresh_dir("bad");
   const fs::path run = write_run(bad, "sac_idm", 1);
   std::ofstream(run / "probe.json") << R"({"transfer": {"idm": {"d1_state_error": "x"}}})";
-  const std::string not_number = message_of([&] { read_probe_transfer(run / "probe.json"); });
+  const std::string not_number = testing::usage_error_message([&] { read_probe_transfer(run / "probe.json"); });
   EXPECT_NE(not_number.find("transfer.idm.d1_state_error = \"x\" is not a number"), std::string::npos) << not_number;
   std::ofstream(run / "probe.json") << R"({"candidates": {}})";
-  EXPECT_NE(message_of([&] { read_probe_transfer(run / "probe.json"); }).find("it has no transfer"), std::string::npos);
+  EXPECT_NE(testing::usage_error_message([&] { read_probe_transfer(run / "probe.json"); }).find("it has no transfer"), std::string::npos);
   std::ofstream(run / "probe.json") << "{";
-  EXPECT_NE(message_of([&] { read_probe_transfer(run / "probe.json"); }).find("is not valid JSON"), std::string::npos);
+  EXPECT_NE(testing::usage_error_message([&] { read_probe_transfer(run / "probe.json"); }).find("is not valid JSON"), std::string::npos);
 
   // An agent without an IDM has nothing to transfer.
   std::ofstream(run / "probe.json") << R"({"transfer": null})";
