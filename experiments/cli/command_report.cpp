@@ -38,6 +38,7 @@ struct ReportArgs {
   bool improvement = false;
   bool iqm = false;
   std::string transfer;  // with --transfer: the probe file's name in each run directory
+  bool transfer_given = false;  // --transfer "" is refused, not taken for no --transfer
 };
 
 void run_report(const ReportArgs& args) {
@@ -53,7 +54,7 @@ void run_report(const ReportArgs& args) {
   std::vector<std::int64_t> steps;
   if (args.at_given) steps = parse_env_step_list(args.at, "--at");
   const std::vector<CurveGroup> runs = group_runs(load_runs({args.paths.begin(), args.paths.end()}), args.by);
-  if (!args.transfer.empty()) {
+  if (args.transfer_given) {
     fmt::print("{}", transfer_report_table(runs, args.transfer, args.markdown));
     return;
   }
@@ -118,10 +119,12 @@ void add_report_command(CLI::App& app) {
   probe->excludes(improvement)->excludes(iqm);
   improvement->excludes(iqm);
   auto* transfer = command->get_option("--transfer");
-  for (auto* other : {cost, probe, improvement, iqm, at}) transfer->excludes(other);  // one checkpoint a file: no steps
+  // One checkpoint a file: no steps; and no peers, who have no probe files.
+  for (auto* other : {cost, probe, improvement, iqm, at, command->get_option("--reference")}) transfer->excludes(other);
   command->get_option("--by")->excludes(cost);  // the cost table groups by task, method and variant alone
-  command->callback([args, at] {
+  command->callback([args, at, transfer] {
     args->at_given = at->count() > 0;
+    args->transfer_given = transfer->count() > 0;
     run_report(*args);
   });
 }

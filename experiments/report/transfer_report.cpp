@@ -20,13 +20,33 @@
 namespace skipframe {
 namespace {
 
-double measure(const nlohmann::json& entry, const std::filesystem::path& file, const std::string& label, const char* key,
-               bool may_be_null) {
-  if (!entry.contains(key)) usage_error("{}: transfer.{} has no {}", file.string(), label, key);
+constexpr double kNotMeasured = std::numeric_limits<double>::quiet_NaN();
+
+// A measure of transfer.<label>: a finite number >= 0 (a root mean square), or with `may_be_null`
+// null for one not measured.
+double read_transfer_measure(const nlohmann::json& entry, const std::filesystem::path& file, const std::string& label,
+                             const char* key, bool may_be_null) {
+  if (!entry.contains(key)) {
+    if (may_be_null) return kNotMeasured;  // files from before the held windows
+    usage_error("{}: transfer.{} has no {}", file.string(), label, key);
+  }
   const nlohmann::json& value = entry.at(key);
-  if (value.is_null() && may_be_null) return std::numeric_limits<double>::quiet_NaN();
-  if (!value.is_number()) usage_error("{}: transfer.{}.{} = {} is not a number", file.string(), label, key, value.dump());
+  if (value.is_null() && may_be_null) return kNotMeasured;
+  if (!value.is_number() || !std::isfinite(value.get<double>()) || value.get<double>() < 0.0) {
+    usage_error("{}: transfer.{}.{} = {}; allowed: a finite number >= 0{}", file.string(), label, key, value.dump(),
+                may_be_null ? ", or null" : "");
+  }
   return value.get<double>();
+}
+
+template <typename Value>
+Value read_header_field(const nlohmann::json& json, const std::filesystem::path& file, const char* key,
+                        bool (nlohmann::json::*is_type)() const noexcept, const char* type) {
+  if (!json.contains(key) || !(json[key].*is_type)()) {
+    usage_error("{}: {} = {}; allowed: {} (a file of `skipframe probe --run DIR --json`)", file.string(), key,
+                json.contains(key) ? json[key].dump() : "(missing)", type);
+  }
+  return json[key].get<Value>();
 }
 
 double mean_of(const std::vector<double>& values) {
@@ -35,12 +55,13 @@ double mean_of(const std::vector<double>& values) {
   return total / static_cast<double>(values.size());
 }
 
-// Each seed's ratio, min-max to two decimals ("1.10-1.19×", one value where they agree).
-std::string ratio_range(const std::vector<double>& ratios) {
+// Each seed's ratio, min-max to two decimals ("1.10-1.19×", one value where they agree), with the
+// seeds counted where fewer than the row's have it.
+std::string ratio_range(const std::vector<double>& ratios, std::size_t seeds) {
   if (ratios.empty()) return "-";
   const auto [low, high] = std::minmax_element(ratios.begin(), ratios.end());
   const std::string a = fmt::format("{:.2f}", *low), b = fmt::format("{:.2f}", *high);
-  return (a == b ? a : a + "-" + b) + "×";
+  return (a == b ? a : a + "-" + b) + "×" + (ratios.size() < seeds ? fmt::format(" ({})", ratios.size()) : "");
 }
 
 struct LabelSeeds {
@@ -48,49 +69,88 @@ struct LabelSeeds {
   std::vector<TransferMeasures> seeds;
 };
 
-std::vector<std::string> row_of(const LabelSeeds& group, bool states) {
-  std::vector<double> d1, held, d2, held_over_d1, d2_over_d1, d2_over_held;
+enum class TransferTable { States, Actions };
+
+std::vector<std::string> row_of(const LabelSeeds& group, TransferTable table) {
+  const bool states = table == TransferTable::States;
+  std::vector<double> d1, held, d2, held_over_d1, d2_over_d1, d2_over_held, seed_shares;
   for (const TransferMeasures& m : group.seeds) {
     const double a = states ? m.d1_state : m.d1_action;
     const double h = states ? m.held_state : m.held_action;
     const double b = states ? m.d2_state_from_best : m.d2_action_from_best;
     d1.push_back(a);
     d2.push_back(b);
-    d2_over_d1.push_back(b / a);
+    // A ratio over 0 (an exact label) is no ratio: that seed is left out of the range, and counted.
+    if (a > 0.0) d2_over_d1.push_back(b / a);
     if (std::isnan(h)) continue;
     held.push_back(h);
-    held_over_d1.push_back(h / a);
-    d2_over_held.push_back(b / h);
+    if (a > 0.0) held_over_d1.push_back(h / a);
+    if (h > 0.0) d2_over_held.push_back(b / h);
+    if (b > a) seed_shares.push_back((b - h) / (b - a));
   }
+  const std::size_t n = group.seeds.size();
   std::string held_text = "-", share = "-";
-  if (!held.empty()) {
-    held_text = fmt::format("{:.3g}", mean_of(held));
-    if (held.size() != group.seeds.size()) held_text += fmt::format(" ({})", held.size());
-  }
-  // The share is of the means, over every seed; none unless D1 < held < D2, where the held windows
-  // split the gap in two parts (near no gap, noise puts held anywhere).
-  if (held.size() == group.seeds.size() && mean_of(d1) < mean_of(held) && mean_of(held) < mean_of(d2)) {
+  if (!held.empty()) held_text = fmt::format("{:.3g}", mean_of(held)) + (held.size() < n ? fmt::format(" ({})", held.size()) : "");
+  // Of the means, where the held windows split the gap in two parts; the seeds' own shares beside
+  // it show how far they agree (a seed's may fall outside 0-100%: its held error above its D2 one).
+  if (held.size() == n && mean_of(d1) < mean_of(held) && mean_of(held) < mean_of(d2)) {
     share = fmt::format("{:.0f}%", 100.0 * (mean_of(d2) - mean_of(held)) / (mean_of(d2) - mean_of(d1)));
+    if (seed_shares.size() > 1) {
+      const auto [low, high] = std::minmax_element(seed_shares.begin(), seed_shares.end());
+      share += fmt::format(" ({:.0f}% to {:.0f}%{})", 100.0 * *low, 100.0 * *high,
+                           seed_shares.size() < n ? fmt::format(", {} seeds", seed_shares.size()) : "");
+    }
   }
   return {group.task,
           group.method,
           group.label,
-          std::to_string(group.seeds.size()),
+          std::to_string(n),
           fmt::format("{:.3g}", mean_of(d1)),
           held_text,
           fmt::format("{:.3g}", mean_of(d2)),
-          ratio_range(held_over_d1),
-          ratio_range(d2_over_d1),
-          ratio_range(d2_over_held),
+          ratio_range(held_over_d1, n),
+          ratio_range(d2_over_d1, n),
+          ratio_range(d2_over_held, n),
           share};
 }
 
-std::string joined(const std::set<long long>& values, bool env_steps) {
-  std::string text;
-  for (const long long value : values) {
-    text += (text.empty() ? "" : ", ") + (env_steps ? format_env_step(value) : std::to_string(value));
+// "64, 1024"; with `env_steps`, "100k, 500k".
+std::string listed(const std::set<long long>& values, bool env_steps) {
+  std::vector<std::string> parts;
+  for (const long long value : values) parts.push_back(env_steps ? format_env_step(value) : std::to_string(value));
+  return fmt::format("{}", fmt::join(parts, ", "));
+}
+
+// What one group's seeds must share, and the seed that set it, for the messages.
+struct GroupProbe {
+  std::string source;
+  long long samples = 0, env_steps = 0;
+};
+
+void check_alike(const GroupProbe& first, const ProbeTransfer& file, const std::string& source,
+                 const std::string& file_name, const CurveGroup& group) {
+  const auto refuse = [&](const char* key, const std::string& a, const std::string& b) {
+    usage_error("{} on {}: {}'s {} has {} {}, {}'s {}; probe every seed alike", group.label, group.task, first.source,
+                file_name, key, a, source, b);
+  };
+  if (file.env_steps != first.env_steps) {
+    refuse("env_steps", format_env_step(first.env_steps), format_env_step(file.env_steps));
   }
-  return text;
+  if (file.samples != first.samples) refuse("samples", std::to_string(first.samples), std::to_string(file.samples));
+}
+
+// A file copied from another run would be counted as this one's seed.
+void check_names_its_run(const ProbeTransfer& file, const std::filesystem::path& path, const CurveGroup& group,
+                         const SeedCurve& seed) {
+  const auto refuse = [&](const char* key, const std::string& says, const std::string& run) {
+    usage_error("{}: {} = {}, but it lies in a run of {} {}; a probe file belongs in the run it probed", path.string(),
+                key, says, key, run);
+  };
+  if (!file.task.empty() && file.task != group.task) refuse("task", file.task, group.task);
+  // A run with a swapped part is labelled "name[part=X]"; its file says the name.
+  const std::string method = group.method.substr(0, group.method.find('['));
+  if (!file.method.empty() && file.method != method) refuse("method", file.method, method);
+  if (file.seed >= 0 && file.seed != seed.seed) refuse("seed", std::to_string(file.seed), std::to_string(seed.seed));
 }
 
 }  // namespace
@@ -103,100 +163,129 @@ ProbeTransfer read_probe_transfer(const std::filesystem::path& file) {
     usage_error("{} is not valid JSON: {}", file.string(), e.what());
   }
   if (!json.is_object() || !json.contains("transfer")) {
-    usage_error("{}: not a probe file (`skipframe probe --json`): it has no transfer", file.string());
+    usage_error("{}: it has no transfer; allowed: a file of one checkpoint, `skipframe probe --run DIR --json` "
+                "(without --every-evaluation)",
+                file.string());
   }
   ProbeTransfer result;
-  if (json.contains("scale") && json["scale"].is_string()) result.scale = json["scale"].get<std::string>();
-  if (json.contains("samples") && json["samples"].is_number_integer()) result.samples = json["samples"].get<long long>();
-  if (json.contains("env_steps") && json["env_steps"].is_number_integer()) result.env_steps = json["env_steps"].get<long long>();
+  result.scale = read_header_field<std::string>(json, file, "scale", &nlohmann::json::is_string, "samples or d2");
+  result.samples = read_header_field<long long>(json, file, "samples", &nlohmann::json::is_number_integer, "an integer");
+  result.env_steps =
+      read_header_field<long long>(json, file, "env_steps", &nlohmann::json::is_number_integer, "an integer");
+  if (json.contains("task") && json["task"].is_string()) result.task = json["task"].get<std::string>();
+  if (json.contains("method") && json["method"].is_string()) result.method = json["method"].get<std::string>();
+  if (json.contains("seed") && json["seed"].is_number_integer()) result.seed = json["seed"].get<long long>();
   const nlohmann::json& transfer = json["transfer"];
   if (transfer.is_null()) return result;
-  if (!transfer.is_object()) usage_error("{}: transfer = {} is not an object", file.string(), transfer.dump());
+  if (!transfer.is_object()) usage_error("{}: transfer = {}; allowed: an object, or null", file.string(), transfer.dump());
   for (const auto& [label, entry] : transfer.items()) {
-    if (!entry.is_object()) usage_error("{}: transfer.{} = {} is not an object", file.string(), label, entry.dump());
+    if (!entry.is_object()) usage_error("{}: transfer.{} = {}; allowed: an object", file.string(), label, entry.dump());
     TransferMeasures m;
-    m.d1_state = measure(entry, file, label, "d1_state_error", false);
-    m.d2_state_from_best = measure(entry, file, label, "d2_state_from_best", false);
-    m.d1_action = measure(entry, file, label, "d1_action_error", false);
-    m.d2_action_from_best = measure(entry, file, label, "d2_action_from_best", false);
-    // Files from before the held windows have no held values: NaN, as where none were measured.
-    m.held_state = entry.contains("held_state_error") ? measure(entry, file, label, "held_state_error", true)
-                                                      : std::numeric_limits<double>::quiet_NaN();
-    m.held_action = entry.contains("held_action_error") ? measure(entry, file, label, "held_action_error", true)
-                                                        : std::numeric_limits<double>::quiet_NaN();
+    m.d1_state = read_transfer_measure(entry, file, label, "d1_state_error", false);
+    m.d2_state_from_best = read_transfer_measure(entry, file, label, "d2_state_from_best", false);
+    m.d1_action = read_transfer_measure(entry, file, label, "d1_action_error", false);
+    m.d2_action_from_best = read_transfer_measure(entry, file, label, "d2_action_from_best", false);
+    m.held_state = read_transfer_measure(entry, file, label, "held_state_error", true);
+    m.held_action = read_transfer_measure(entry, file, label, "held_action_error", true);
     result.labels.emplace_back(label, m);
   }
   return result;
 }
 
 std::string transfer_report_table(const std::vector<CurveGroup>& runs, const std::string& file_name, bool markdown) {
-  std::vector<LabelSeeds> groups;
+  if (file_name.empty() || std::filesystem::path(file_name).filename() != file_name) {
+    usage_error("--transfer {}: allowed: a file name (no folder), looked up in each run directory, such as "
+                "probe-1024.json",
+                file_name.empty() ? "\"\"" : file_name);
+  }
+  std::vector<LabelSeeds> rows;
   std::set<std::string> scales;
   std::set<long long> samples, env_steps;
+  std::string first_scale_source;
   int files = 0;
   for (const CurveGroup& group : runs) {
     if (group.reference) continue;
-    std::map<std::string, std::size_t> by_label;  // label -> index in groups
-    std::string group_scale, scale_source;
-    std::vector<std::string> unprobed;
+    std::map<std::string, std::vector<std::int64_t>> seeds_by_label;  // label -> the seeds that have it
+    std::map<std::string, std::size_t> row_of_label;
+    std::vector<std::int64_t> unprobed, probed;
+    GroupProbe first;
     for (const SeedCurve& seed : group.seeds) {
       const std::filesystem::path file = std::filesystem::path(seed.source) / file_name;
       if (!std::filesystem::is_regular_file(file)) {
-        unprobed.push_back(std::to_string(seed.seed));
+        unprobed.push_back(seed.seed);
         continue;
       }
       const ProbeTransfer transfer = read_probe_transfer(file);
-      ++files;
-      if (!scale_source.empty() && transfer.scale != group_scale) {
-        usage_error("{} on {}: {}'s {} is in the {} scale, {}'s in the {} scale; probe them alike (probe --scale)",
-                    group.label, group.task, scale_source, file_name, group_scale, seed.source, transfer.scale);
+      check_names_its_run(transfer, file, group, seed);
+      if (first.source.empty()) {
+        first = {seed.source, transfer.samples, transfer.env_steps};
+      } else {
+        check_alike(first, transfer, seed.source, file_name, group);
       }
-      group_scale = transfer.scale;
-      scale_source = seed.source;
+      if (!scales.empty() && scales.count(transfer.scale) == 0) {
+        usage_error("{}'s {} is in the {} scale, {}'s in the {} scale; probe them alike (probe --scale)",
+                    first_scale_source, file_name, *scales.begin(), seed.source, transfer.scale);
+      }
+      if (scales.empty()) first_scale_source = seed.source;
       scales.insert(transfer.scale);
       samples.insert(transfer.samples);
       env_steps.insert(transfer.env_steps);
+      ++files;
+      probed.push_back(seed.seed);
       for (const auto& [label, measures] : transfer.labels) {
-        auto found = by_label.find(label);
-        if (found == by_label.end()) {
-          found = by_label.emplace(label, groups.size()).first;
-          groups.push_back({group.task, group.label, label, {}});
+        auto found = row_of_label.find(label);
+        if (found == row_of_label.end()) {
+          found = row_of_label.emplace(label, rows.size()).first;
+          rows.push_back({group.task, group.label, label, {}});
         }
-        groups[found->second].seeds.push_back(measures);
+        rows[found->second].seeds.push_back(measures);
+        seeds_by_label[label].push_back(seed.seed);
       }
     }
     if (!unprobed.empty()) {
       spdlog::warn("{} on {}: seed{} {} ha{} no {}, left out", group.label, group.task, unprobed.size() == 1 ? "" : "s",
                    fmt::join(unprobed, ", "), unprobed.size() == 1 ? "s" : "ve", file_name);
     }
+    for (const auto& [label, seeds] : seeds_by_label) {
+      if (seeds.size() == probed.size()) continue;
+      std::vector<std::int64_t> without;
+      for (const std::int64_t s : probed) {
+        if (std::find(seeds.begin(), seeds.end(), s) == seeds.end()) without.push_back(s);
+      }
+      spdlog::warn("{} on {}: the {} of seed{} {} ha{} no transfer of {} (probed with --no-best, or by a binary "
+                   "without it), left out of its row",
+                   group.label, group.task, file_name, without.size() == 1 ? "" : "s", fmt::join(without, ", "),
+                   without.size() == 1 ? "s" : "ve", label);
+    }
   }
   if (files == 0) {
-    usage_error("no run here has {}; `skipframe probe --run DIR --json > DIR/{}` makes one from a run's checkpoint",
+    usage_error("no run here has {}; `skipframe probe --run DIR --samples 1024 --json > DIR/{}` makes one from a "
+                "run's checkpoint",
                 file_name, file_name);
   }
-  if (groups.empty()) return fmt::format("no label to transfer in the {} files read (agents without an IDM)\n", files);
+  if (rows.empty()) return fmt::format("no label to transfer in the {} files read (agents without an IDM)\n", files);
   const std::vector<std::string> header = {"task", "method", "label", "seeds", "on D1", "on held windows",
                                            "on D2, from best", "held / D1", "D2 / D1", "D2 / held", "switching share"};
   std::vector<ColumnAlign> align(header.size(), ColumnAlign::Right);
   align[0] = align[1] = align[2] = ColumnAlign::Left;
   const TableStyle style = markdown ? TableStyle::Markdown : TableStyle::Plain;
   std::vector<std::vector<std::string>> states, actions;
-  for (const LabelSeeds& group : groups) {
-    states.push_back(row_of(group, true));
-    actions.push_back(row_of(group, false));
+  for (const LabelSeeds& row : rows) {
+    states.push_back(row_of(row, TransferTable::States));
+    actions.push_back(row_of(row, TransferTable::Actions));
   }
-  std::string scale_text;
-  for (const std::string& scale : scales) scale_text += (scale_text.empty() ? "" : ", ") + scale;
   return fmt::format(
-      "States (each qpos and qvel coordinate in units of D2's spread):\n\n{}\nActions (root mean square over action "
-      "dimensions):\n\n{}\nFrom D1 to D2 (docs/probe.md): a label's error on D1 windows against the recorded action; on "
-      "the held windows (each D2 sample's start, its window's first action held for K steps: constant windows the "
-      "IDM never trained on) against that action; on D2, its distance from where `best`'s constant action ends. "
-      "Means over seeds; the ratios are each seed's, min-max; switching share: (D2 - held) / (D2 - D1) of the means, "
-      "the part of the gap the held windows do not explain (only where D1 < held < D2). {} files {} ({} scale, {} samples a view, at env step "
-      "{}); a number in brackets counts the seeds with held windows.\n",
+      "States (each qpos and qvel coordinate in units of the D2 view's spread):\n\n{}\nActions (root mean square over "
+      "action dimensions):\n\n{}\nFrom D1 to D2 (docs/probe.md): a label's error on D1 windows, against the recorded "
+      "end state (states) and action (actions); on the held windows (each D2 sample's start, its window's first "
+      "action held for K steps: constant windows the IDM never trained on), against the held end state and that "
+      "action; on D2, its distance from where `best`'s constant action ends, and from that action. Means over seeds; "
+      "the ratios are each seed's, min-max; switching share: (D2 - held) / (D2 - D1) of the means, the part of the "
+      "gap the held windows leave to the switching windows, given where D1 < held < D2, each seed's own in brackets. "
+      "A number in brackets after a mean or a ratio counts the seeds that have it. {} files {} ({} scale, {} samples "
+      "a view, at env step {}).\n",
       format_table(header, states, align, style), format_table(header, actions, align, style), files, file_name,
-      scale_text, joined(samples, false), joined(env_steps, true));
+      *scales.begin(), listed(samples, false), listed(env_steps, true));
 }
 
 }  // namespace skipframe

@@ -4,9 +4,9 @@
 // kept in each run directory. Per task, method and label, over the seeds that have the file: the
 // label's D1 error, its error on the held windows and its D2 distance from `best` (means over
 // seeds), each seed's ratios between them (min-max), and the share of the D1-to-D2 gap that the
-// held windows leave to the switching windows: (D2 - held) / (D2 - D1) of the means, where
-// D1 < held < D2. One table in states (the probe's D2 scale), one in actions (docs/probe.md, "From
-// D1 to D2").
+// held windows leave to the switching windows, (D2 - held) / (D2 - D1): of the means where
+// D1 < held < D2 there, with the seeds' own shares beside it. One table in states (each coordinate
+// in the D2 view's scale), one in actions (docs/probe.md, "From D1 to D2").
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -22,22 +22,28 @@ struct TransferMeasures {
   double d1_action = 0.0, held_action = 0.0, d2_action_from_best = 0.0;
 };
 
-// A probe file's `transfer`, label by label, with its `scale`, `samples` and `env_steps`.
+// A probe file of one checkpoint: what it probed, and its `transfer` label by label.
 struct ProbeTransfer {
   std::string scale;
   long long samples = 0;
   long long env_steps = 0;
-  std::vector<std::pair<std::string, TransferMeasures>> labels;  // in the file's order
+  std::string task, method;  // empty where the file does not say (then not checked against the run)
+  long long seed = -1;       // -1 where the file does not say
+  std::vector<std::pair<std::string, TransferMeasures>> labels;  // sorted by label name
 };
 
-// Reads `file`; UsageError naming the file and the key when it is not the probe's JSON (`transfer`
-// missing or not an object, a measure not a number). A `transfer` of null (no label to transfer:
-// agents without an IDM) gives no labels.
+// Reads `file`. UsageError naming the file, the key and its value when it is not a probe file of
+// one checkpoint (`transfer`, `scale`, `samples` or `env_steps` missing or of the wrong type) or a
+// measure is not a finite number >= 0. A `transfer` of null (no label to transfer: agents without
+// an IDM, or `probe --no-best`) gives no labels.
 ProbeTransfer read_probe_transfer(const std::filesystem::path& file);
 
-// The two tables. `file_name` is looked up in each seed's run directory; runs without it are
-// named on stderr (a line per group) and left out. UsageError when no run has it, or when one
-// group's seeds were probed in different scales (their means would mix two measures).
+// The two tables. `file_name` is a file name (no folder) looked up in each seed's run directory.
+// Seeds without it, or without a label their group's other seeds have, are named on stderr (a
+// line per group) and left out of that row. UsageError for a file name with a folder in it, when
+// no run has the file, when a file names another task, method or seed than its run's, when one
+// group's seeds were probed at different env steps or sample counts, or when the files were probed
+// in different scales (their means would mix two measures).
 std::string transfer_report_table(const std::vector<CurveGroup>& runs, const std::string& file_name, bool markdown);
 
 }  // namespace skipframe
