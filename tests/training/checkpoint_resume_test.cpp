@@ -233,6 +233,15 @@ TEST(CheckpointResume, StopSignalCheckpointsAndTheResumeEndsLikeTheUninterrupted
     log += c;
     if (c == '\n') ++lines;
   }
+  // And its first train.csv row: stopped before it, the resume would time every row, and a loaded
+  // machine can get the signal there first.
+  const auto has_train_row = [&] {
+    std::ifstream in(stopped / "train.csv");
+    int rows = 0;
+    for (std::string line; std::getline(in, line);) ++rows;
+    return rows >= 2;  // the header and a row
+  };
+  for (int wait = 0; wait < 6000 && !has_train_row(); ++wait) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   ::kill(child.pid, SIGTERM);
   const int status = run_to_end(child, log);
   if (status == 0) GTEST_SKIP() << "the run finished before the signal reached it:\n" << log;
@@ -241,6 +250,11 @@ TEST(CheckpointResume, StopSignalCheckpointsAndTheResumeEndsLikeTheUninterrupted
   EXPECT_NE(log.find("train --resume " + stopped.string()), std::string::npos) << log;
   ASSERT_TRUE(find_checkpoint(stopped).has_value()) << log;
   EXPECT_FALSE(fs::exists(stopped / "summary.json"));
+
+  const auto train_rows = [](const fs::path& run) { return column(read_csv(run / "train.csv"), "env_step").size(); };
+  if (train_rows(stopped) == train_rows(reference)) {
+    GTEST_SKIP() << "the signal came after the last train.csv row: the resume would time none\n" << log;
+  }
 
   // As if the run had been started by a build that wrote no timing.csv: the resume starts one.
   fs::remove(stopped / "timing.csv");
