@@ -1,13 +1,14 @@
 // `skipframe report DIR... [--at 100000,500000] [--markdown] [--reference CSV ...]
-// [--by KEY ...] [--cost|--probe|--improvement|--iqm|--transfer FILE]`: a table of eval return at given env steps (by default the
-// runs' last evaluation step and a few earlier ones), mean ± std over seeds, one row per task and
-// method; with --cost, the runs' wall time per 1e5 training iterations instead (Table 1,
-// cost_report.h), leaving out the runs too short to measure; with --probe, the pseudo-action
-// probe's errors at those steps, on D2 and on D1 (probe_report.h; --probe-error picks the errors); with --improvement, how often a run of one method
-// beats a run of another (improvement_report.h); with --iqm, each method's interquartile mean of
-// normalised returns across tasks (iqm_report.h); with --transfer FILE, the probe files' D1-to-D2
-// transfer of each label (transfer_report.h). --by separates the runs of a method by a setting's
-// value (run_results.h, group_runs).
+// [--by KEY ...] [--cost|--probe|--improvement|--iqm|--transfer FILE]`: a table of eval return at
+// given env steps (by default the runs' last evaluation step and a few earlier ones), mean ± std
+// over seeds, one row per task and method; with --cost, the runs' wall time per 1e5 training
+// iterations instead (Table 1, cost_report.h), leaving out the runs too short to measure; with
+// --probe, the pseudo-action probe's errors at those steps, on D2 and on D1 (probe_report.h;
+// --probe-error picks the errors); with --improvement, how often a run of one method beats a run
+// of another (improvement_report.h); with --iqm, each method's interquartile mean of normalised
+// returns across tasks (iqm_report.h); with --transfer FILE, the probe files' D1-to-D2 transfer of
+// each label (transfer_report.h). --by separates the runs of a method by a setting's value
+// (run_results.h, group_runs).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -109,8 +110,8 @@ void add_report_command(CLI::App& app) {
                     "across tasks at those steps, with a 95% stratified bootstrap interval, instead");
   command->add_option("--transfer", args->transfer,
                       "Print each label's transfer from D1 to D2 (its D1, held-window and D2 errors, in states and "
-                      "in actions) from this probe file in each run directory (`skipframe probe --run DIR --json > "
-                      "DIR/FILE`) instead; runs without it are named on stderr and left out");
+                      "in actions) from this probe file in each run directory (`skipframe probe --run DIR --samples 1024 "
+                      "--json > DIR/FILE`) instead; runs without it are named on stderr and left out");
   auto* cost = command->get_option("--cost");
   auto* probe = command->get_option("--probe");
   auto* improvement = command->get_option("--improvement");
