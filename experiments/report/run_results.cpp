@@ -191,8 +191,7 @@ std::vector<fs::path> find_run_directories(const std::vector<fs::path>& paths) {
   return unique;
 }
 
-std::optional<RunSummary> read_run_summary(const fs::path& file) {
-  if (!fs::exists(file)) return std::nullopt;
+nlohmann::json read_json_object_file(const fs::path& file) {
   nlohmann::json json;
   try {
     json = nlohmann::json::parse(read_text(file));
@@ -200,6 +199,12 @@ std::optional<RunSummary> read_run_summary(const fs::path& file) {
     usage_error("{} is not valid JSON: {}", file.string(), e.what());
   }
   if (!json.is_object()) usage_error("{}: expected a JSON object, found {}", file.string(), json.type_name());
+  return json;
+}
+
+std::optional<RunSummary> read_run_summary(const fs::path& file) {
+  if (!fs::exists(file)) return std::nullopt;
+  nlohmann::json json = read_json_object_file(file);
   auto field = [&](const char* key, bool (nlohmann::json::*is_type)() const noexcept, const char* type) {
     const nlohmann::json* value = json.contains(key) ? &json[key] : nullptr;
     if (value != nullptr && !((*value).*is_type)()) usage_error("{}: {} = {} is not {}", file.string(), key, value->dump(), type);

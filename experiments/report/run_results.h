@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "agents/api/method_spec.h"
 #include "envs/task_registry.h"
 
@@ -90,6 +92,10 @@ struct RunSummary {
   int threads = 0;       // its LibTorch threads; 0 where not recorded (runs older than the field)
   std::string machine;   // describe_machine() of where it finished; empty where not recorded
 };
+
+// A JSON file a run directory keeps (summary.json, probe files), read whole: its top-level object.
+// UsageError naming the file when it cannot be read, is not JSON, or holds no object.
+nlohmann::json read_json_object_file(const std::filesystem::path& file);
 
 // std::nullopt when `file` does not exist; UsageError naming the file when it is not JSON or a
 // field holds the wrong type.

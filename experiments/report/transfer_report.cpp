@@ -14,7 +14,6 @@
 
 #include "core/util/env_step_text.h"
 #include "core/util/errors.h"
-#include "core/util/text_file.h"
 #include "core/util/text_table.h"
 
 namespace skipframe {
@@ -156,13 +155,8 @@ void check_names_its_run(const ProbeTransfer& file, const std::filesystem::path&
 }  // namespace
 
 ProbeTransfer read_probe_transfer(const std::filesystem::path& file) {
-  nlohmann::json json;
-  try {
-    json = nlohmann::json::parse(read_text_file(file));
-  } catch (const nlohmann::json::exception& e) {
-    usage_error("{} is not valid JSON: {}", file.string(), e.what());
-  }
-  if (!json.is_object() || !json.contains("transfer")) {
+  nlohmann::json json = read_json_object_file(file);
+  if (!json.contains("transfer")) {
     usage_error("{}: it has no transfer; allowed: a file of one checkpoint, `skipframe probe --run DIR --json` "
                 "(without --every-evaluation)",
                 file.string());
