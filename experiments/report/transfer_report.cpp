@@ -8,9 +8,8 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <set>
-
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "core/util/env_step_text.h"
 #include "core/util/errors.h"
@@ -88,12 +87,15 @@ std::vector<std::string> row_of(const LabelSeeds& group, TransferTable table) {
     if (b > a) seed_shares.push_back((b - h) / (b - a));
   }
   const std::size_t n = group.seeds.size();
+  const double mean_d1 = mean_of(d1), mean_d2 = mean_of(d2);
+  const double mean_held = held.empty() ? kNotMeasured : mean_of(held);
   std::string held_text = "-", share = "-";
-  if (!held.empty()) held_text = fmt::format("{:.3g}", mean_of(held)) + (held.size() < n ? fmt::format(" ({})", held.size()) : "");
+  if (!held.empty())
+    held_text = fmt::format("{:.3g}", mean_held) + (held.size() < n ? fmt::format(" ({})", held.size()) : "");
   // Of the means, where the held windows split the gap in two parts; the seeds' own shares beside
   // it show how far they agree (a seed's may fall outside 0-100%: its held error above its D2 one).
-  if (held.size() == n && mean_of(d1) < mean_of(held) && mean_of(held) < mean_of(d2)) {
-    share = fmt::format("{:.0f}%", 100.0 * (mean_of(d2) - mean_of(held)) / (mean_of(d2) - mean_of(d1)));
+  if (held.size() == n && mean_d1 < mean_held && mean_held < mean_d2) {
+    share = fmt::format("{:.0f}%", 100.0 * (mean_d2 - mean_held) / (mean_d2 - mean_d1));
     if (seed_shares.size() > 1) {
       const auto [low, high] = std::minmax_element(seed_shares.begin(), seed_shares.end());
       share += fmt::format(" ({:.0f}% to {:.0f}%{})", 100.0 * *low, 100.0 * *high,
@@ -104,9 +106,9 @@ std::vector<std::string> row_of(const LabelSeeds& group, TransferTable table) {
           group.method,
           group.label,
           std::to_string(n),
-          fmt::format("{:.3g}", mean_of(d1)),
+          fmt::format("{:.3g}", mean_d1),
           held_text,
-          fmt::format("{:.3g}", mean_of(d2)),
+          fmt::format("{:.3g}", mean_d2),
           ratio_range(held_over_d1, n),
           ratio_range(d2_over_d1, n),
           ratio_range(d2_over_held, n),
@@ -118,6 +120,12 @@ std::string listed(const std::set<long long>& values, bool env_steps) {
   std::vector<std::string> parts;
   for (const long long value : values) parts.push_back(env_steps ? format_env_step(value) : std::to_string(value));
   return fmt::format("{}", fmt::join(parts, ", "));
+}
+
+// "seed 3 has" or "seeds 1, 2 have".
+std::string seeds_have(const std::vector<std::int64_t>& seeds) {
+  return fmt::format("seed{} {} ha{}", seeds.size() == 1 ? "" : "s", fmt::join(seeds, ", "),
+                     seeds.size() == 1 ? "s" : "ve");
 }
 
 // What one group's seeds must share, and the seed that set it, for the messages.
@@ -157,13 +165,15 @@ void check_names_its_run(const ProbeTransfer& file, const std::filesystem::path&
 ProbeTransfer read_probe_transfer(const std::filesystem::path& file) {
   nlohmann::json json = read_json_object_file(file);
   if (!json.contains("transfer")) {
-    usage_error("{}: it has no transfer; allowed: a file of one checkpoint, `skipframe probe --run DIR --json` "
-                "(without --every-evaluation)",
-                file.string());
+    usage_error(
+        "{}: it has no transfer; allowed: a file of one checkpoint, `skipframe probe --run DIR --json` "
+        "(without --every-evaluation)",
+        file.string());
   }
   ProbeTransfer result;
   result.scale = read_header_field<std::string>(json, file, "scale", &nlohmann::json::is_string, "samples or d2");
-  result.samples = read_header_field<long long>(json, file, "samples", &nlohmann::json::is_number_integer, "an integer");
+  result.samples =
+      read_header_field<long long>(json, file, "samples", &nlohmann::json::is_number_integer, "an integer");
   result.env_steps =
       read_header_field<long long>(json, file, "env_steps", &nlohmann::json::is_number_integer, "an integer");
   if (json.contains("task") && json["task"].is_string()) result.task = json["task"].get<std::string>();
@@ -171,7 +181,8 @@ ProbeTransfer read_probe_transfer(const std::filesystem::path& file) {
   if (json.contains("seed") && json["seed"].is_number_integer()) result.seed = json["seed"].get<long long>();
   const nlohmann::json& transfer = json["transfer"];
   if (transfer.is_null()) return result;
-  if (!transfer.is_object()) usage_error("{}: transfer = {}; allowed: an object, or null", file.string(), transfer.dump());
+  if (!transfer.is_object())
+    usage_error("{}: transfer = {}; allowed: an object, or null", file.string(), transfer.dump());
   for (const auto& [label, entry] : transfer.items()) {
     if (!entry.is_object()) usage_error("{}: transfer.{} = {}; allowed: an object", file.string(), label, entry.dump());
     TransferMeasures m;
@@ -188,14 +199,14 @@ ProbeTransfer read_probe_transfer(const std::filesystem::path& file) {
 
 std::string transfer_report_table(const std::vector<CurveGroup>& runs, const std::string& file_name, bool markdown) {
   if (file_name.empty() || std::filesystem::path(file_name).filename() != file_name) {
-    usage_error("--transfer {}: allowed: a file name (no folder), looked up in each run directory, such as "
-                "probe-1024.json",
-                file_name.empty() ? "\"\"" : file_name);
+    usage_error(
+        "--transfer {}: allowed: a file name (no folder), looked up in each run directory, such as "
+        "probe-1024.json",
+        file_name.empty() ? "\"\"" : file_name);
   }
   std::vector<LabelSeeds> rows;
-  std::set<std::string> scales;
+  std::string scale, scale_source;  // every file's, and the first file that had it
   std::set<long long> samples, env_steps;
-  std::string first_scale_source;
   int files = 0;
   for (const CurveGroup& group : runs) {
     if (group.reference) continue;
@@ -216,12 +227,13 @@ std::string transfer_report_table(const std::vector<CurveGroup>& runs, const std
       } else {
         check_alike(first, transfer, seed.source, file_name, group);
       }
-      if (!scales.empty() && scales.count(transfer.scale) == 0) {
-        usage_error("{}'s {} is in the {} scale, {}'s in the {} scale; probe them alike (probe --scale)",
-                    first_scale_source, file_name, *scales.begin(), seed.source, transfer.scale);
+      if (scale_source.empty()) {
+        scale = transfer.scale;
+        scale_source = seed.source;
+      } else if (transfer.scale != scale) {
+        usage_error("{}'s {} is in the {} scale, {}'s in the {} scale; probe them alike (probe --scale)", scale_source,
+                    file_name, scale, seed.source, transfer.scale);
       }
-      if (scales.empty()) first_scale_source = seed.source;
-      scales.insert(transfer.scale);
       samples.insert(transfer.samples);
       env_steps.insert(transfer.env_steps);
       ++files;
@@ -237,8 +249,7 @@ std::string transfer_report_table(const std::vector<CurveGroup>& runs, const std
       }
     }
     if (!unprobed.empty()) {
-      spdlog::warn("{} on {}: seed{} {} ha{} no {}, left out", group.label, group.task, unprobed.size() == 1 ? "" : "s",
-                   fmt::join(unprobed, ", "), unprobed.size() == 1 ? "s" : "ve", file_name);
+      spdlog::warn("{} on {}: {} no {}, left out", group.label, group.task, seeds_have(unprobed), file_name);
     }
     for (const auto& [label, seeds] : seeds_by_label) {
       if (seeds.size() == probed.size()) continue;
@@ -246,20 +257,22 @@ std::string transfer_report_table(const std::vector<CurveGroup>& runs, const std
       for (const std::int64_t s : probed) {
         if (std::find(seeds.begin(), seeds.end(), s) == seeds.end()) without.push_back(s);
       }
-      spdlog::warn("{} on {}: the {} of seed{} {} ha{} no transfer of {} (probed with --no-best, or by a binary "
-                   "without it), left out of its row",
-                   group.label, group.task, file_name, without.size() == 1 ? "" : "s", fmt::join(without, ", "),
-                   without.size() == 1 ? "s" : "ve", label);
+      spdlog::warn(
+          "{} on {}: the {} of {} no transfer of {} (probed with --no-best, or by a binary without it), "
+          "left out of its row",
+          group.label, group.task, file_name, seeds_have(without), label);
     }
   }
   if (files == 0) {
-    usage_error("no run here has {}; `skipframe probe --run DIR --samples 1024 --json > DIR/{}` makes one from a "
-                "run's checkpoint",
-                file_name, file_name);
+    usage_error(
+        "no run here has {}; `skipframe probe --run DIR --samples 1024 --json > DIR/{}` makes one from a "
+        "run's checkpoint",
+        file_name, file_name);
   }
   if (rows.empty()) return fmt::format("no label to transfer in the {} files read (agents without an IDM)\n", files);
-  const std::vector<std::string> header = {"task", "method", "label", "seeds", "on D1", "on held windows",
-                                           "on D2, from best", "held / D1", "D2 / D1", "D2 / held", "switching share"};
+  const std::vector<std::string> header = {
+      "task",      "method",  "label",     "seeds",          "on D1", "on held windows", "on D2, from best",
+      "held / D1", "D2 / D1", "D2 / held", "switching share"};
   std::vector<ColumnAlign> align(header.size(), ColumnAlign::Right);
   align[0] = align[1] = align[2] = ColumnAlign::Left;
   const TableStyle style = markdown ? TableStyle::Markdown : TableStyle::Plain;
@@ -278,8 +291,8 @@ std::string transfer_report_table(const std::vector<CurveGroup>& runs, const std
       "gap the held windows leave to the switching windows, given where D1 < held < D2, each seed's own in brackets. "
       "A number in brackets after a mean or a ratio counts the seeds that have it. {} files {} ({} scale, {} samples "
       "a view, at env step {}).\n",
-      format_table(header, states, align, style), format_table(header, actions, align, style), files, file_name,
-      *scales.begin(), listed(samples, false), listed(env_steps, true));
+      format_table(header, states, align, style), format_table(header, actions, align, style), files, file_name, scale,
+      listed(samples, false), listed(env_steps, true));
 }
 
 }  // namespace skipframe

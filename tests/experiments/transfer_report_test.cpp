@@ -36,8 +36,9 @@ fs::path write_run(const fs::path& sweep, const std::string& method, std::int64_
 }
 
 // The probe file's transfer of one label; held_state "null" for none measured.
-void write_probe(const fs::path& file, double d1_state, const std::string& held_state, double d2_state, double d1_action,
-                 const std::string& held_action, double d2_action, const std::string& scale = "samples") {
+void write_probe(const fs::path& file, double d1_state, const std::string& held_state, double d2_state,
+                 double d1_action, const std::string& held_action, double d2_action,
+                 const std::string& scale = "samples") {
   std::ofstream(file) << fmt::format(
       R"({{"samples": 1024, "scale": "{}", "env_steps": 100000, "transfer": {{"idm": {{"d1_state_error": {},
       "held_state_error": {}, "d2_state_from_best": {}, "d1_action_error": {}, "held_action_error": {},
@@ -51,8 +52,8 @@ std::vector<CurveGroup> runs_in(const fs::path& dir) { return group_runs(load_ru
 class CapturedWarnings {
  public:
   CapturedWarnings() : previous_(spdlog::default_logger()) {
-    spdlog::set_default_logger(std::make_shared<spdlog::logger>(
-        "captured", std::make_shared<spdlog::sinks::ostream_sink_mt>(stream_)));
+    spdlog::set_default_logger(
+        std::make_shared<spdlog::logger>("captured", std::make_shared<spdlog::sinks::ostream_sink_mt>(stream_)));
   }
   ~CapturedWarnings() { spdlog::set_default_logger(previous_); }
   std::string text() const { return stream_.str(); }
@@ -77,12 +78,14 @@ TEST(TransferReport, MeansOverSeedsRatiosPerSeedAndTheSwitchingShare) {
       << warnings.text();
   const auto rows = testing::markdown_rows(text, "cartpole-swingup");
   ASSERT_EQ(rows.size(), 2u) << text;
-  const std::vector<std::string> states = {"cartpole-swingup", "sac_avg_aux", "idm", "2", "0.15", "0.17", "0.35",
-                                           "1.10-1.20×", "2.00-2.50×", "1.67-2.27×", "90% (80% to 93%)"};
+  const std::vector<std::string> states = {
+      "cartpole-swingup", "sac_avg_aux",     "idm", "2", "0.15", "0.17", "0.35", "1.10-1.20×", "2.00-2.50×",
+      "1.67-2.27×",       "90% (80% to 93%)"};
   EXPECT_EQ(rows[0], states) << text;
   // Actions: means 0.4, 0.45, 0.5; the held windows take 0.05 of the 0.1 gap.
-  const std::vector<std::string> actions = {"cartpole-swingup", "sac_avg_aux", "idm", "2", "0.4", "0.45", "0.5",
-                                            "1.00-1.33×", "1.20-1.33×", "1.00-1.20×", "50% (0% to 100%)"};
+  const std::vector<std::string> actions = {
+      "cartpole-swingup", "sac_avg_aux",     "idm", "2", "0.4", "0.45", "0.5", "1.00-1.33×", "1.20-1.33×",
+      "1.00-1.20×",       "50% (0% to 100%)"};
   EXPECT_EQ(rows[1], actions) << text;
   EXPECT_NE(text.find("2 files probe.json (samples scale, 1024 samples a view, at env step 100k)"), std::string::npos)
       << text;
@@ -109,7 +112,7 @@ TEST(TransferReport, SeedsWithoutHeldWindowsAreCountedAndNoGapHasNoShare) {
   EXPECT_EQ(idm[3], "2");
   EXPECT_EQ(idm[5], "0.15 (1)");
   EXPECT_EQ(idm[7], "1.50× (1)");  // held / D1 of the one seed with held windows, counted
-  EXPECT_EQ(idm[8], "2.00×");  // both seeds
+  EXPECT_EQ(idm[8], "2.00×");      // both seeds
   EXPECT_EQ(idm[10], "-");
   std::vector<std::vector<std::string>> average;
   for (const auto& cells : rows)
@@ -129,8 +132,8 @@ TEST(TransferReport, AnExactLabelHasNoRatioAndLabelsComeSortedByName) {
   const std::string text = transfer_report_table(runs_in(dir), "probe.json", true);
   const auto rows = testing::markdown_rows(text, "cartpole-swingup");
   ASSERT_EQ(rows.size(), 2u) << text;
-  EXPECT_EQ(rows[0].at(7), "1.00× (1)") << text;  // held / D1
-  EXPECT_EQ(rows[0].at(8), "3.00× (1)") << text;  // D2 / D1
+  EXPECT_EQ(rows[0].at(7), "1.00× (1)") << text;   // held / D1
+  EXPECT_EQ(rows[0].at(8), "3.00× (1)") << text;   // D2 / D1
   EXPECT_EQ(rows[0].at(9), "2.00-3.00×") << text;  // D2 / held: both seeds
 
   const fs::path labels = fresh_dir("labels");
@@ -138,7 +141,8 @@ TEST(TransferReport, AnExactLabelHasNoRatioAndLabelsComeSortedByName) {
       << R"({"samples": 8, "scale": "samples", "env_steps": 600, "transfer": {
       "zeta": {"d1_state_error": 1, "d2_state_from_best": 2, "d1_action_error": 1, "d2_action_from_best": 2},
       "alpha": {"d1_state_error": 1, "d2_state_from_best": 3, "d1_action_error": 1, "d2_action_from_best": 3}}})";
-  const auto sorted = testing::markdown_rows(transfer_report_table(runs_in(labels), "probe.json", true), "cartpole-swingup");
+  const auto sorted =
+      testing::markdown_rows(transfer_report_table(runs_in(labels), "probe.json", true), "cartpole-swingup");
   ASSERT_EQ(sorted.size(), 4u);
   EXPECT_EQ(sorted[0].at(2), "alpha");
   EXPECT_EQ(sorted[0].at(5), "-") << "a file from before the held windows has none";
@@ -150,14 +154,16 @@ TEST(TransferReport, SeedsMustBeProbedAlikeAndInTheirOwnRun) {
   write_probe(write_run(steps, "sac_idm", 1) / "probe.json", 0.1, "0.1", 0.2, 0.1, "0.1", 0.2);
   std::ofstream(write_run(steps, "sac_idm", 2) / "probe.json")
       << R"({"samples": 1024, "scale": "samples", "env_steps": 50000, "transfer": null})";
-  const std::string mixed_steps = testing::usage_error_message([&] { transfer_report_table(runs_in(steps), "probe.json", false); });
+  const std::string mixed_steps =
+      testing::usage_error_message([&] { transfer_report_table(runs_in(steps), "probe.json", false); });
   EXPECT_NE(mixed_steps.find("has env_steps 100k"), std::string::npos) << mixed_steps;
   EXPECT_NE(mixed_steps.find("'s 50k; probe every seed alike"), std::string::npos) << mixed_steps;
 
   const fs::path scales = fresh_dir("scales");
   write_probe(write_run(scales, "sac_idm", 1) / "probe.json", 0.1, "0.1", 0.2, 0.1, "0.1", 0.2, "samples");
   write_probe(write_run(scales, "sac_avg_aux", 1) / "probe.json", 0.1, "0.1", 0.2, 0.1, "0.1", 0.2, "d2");
-  const std::string mixed = testing::usage_error_message([&] { transfer_report_table(runs_in(scales), "probe.json", false); });
+  const std::string mixed =
+      testing::usage_error_message([&] { transfer_report_table(runs_in(scales), "probe.json", false); });
   EXPECT_NE(mixed.find("in the samples scale"), std::string::npos) << mixed;
   EXPECT_NE(mixed.find("in the d2 scale; probe them alike"), std::string::npos) << mixed;
 
@@ -166,7 +172,8 @@ TEST(TransferReport, SeedsMustBeProbedAlikeAndInTheirOwnRun) {
   std::ofstream(write_run(copied, "sac_idm", 1) / "probe.json")
       << R"({"samples": 8, "scale": "samples", "env_steps": 600, "task": "cartpole-swingup", "method": "sac_idm",
       "seed": 7, "transfer": null})";
-  const std::string other = testing::usage_error_message([&] { transfer_report_table(runs_in(copied), "probe.json", false); });
+  const std::string other =
+      testing::usage_error_message([&] { transfer_report_table(runs_in(copied), "probe.json", false); });
   EXPECT_NE(other.find("seed = 7, but it lies in a run of seed 1"), std::string::npos) << other;
 
   // A seed probed without `best` has no transfer: said, and left out of its row.
@@ -175,22 +182,26 @@ TEST(TransferReport, SeedsMustBeProbedAlikeAndInTheirOwnRun) {
   std::ofstream(write_run(no_best, "sac_idm", 2) / "probe.json")
       << R"({"samples": 1024, "scale": "samples", "env_steps": 100000, "transfer": null})";
   CapturedWarnings warnings;
-  const auto rows = testing::markdown_rows(transfer_report_table(runs_in(no_best), "probe.json", true), "cartpole-swingup");
+  const auto rows =
+      testing::markdown_rows(transfer_report_table(runs_in(no_best), "probe.json", true), "cartpole-swingup");
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[0].at(3), "1");
-  EXPECT_NE(warnings.text().find("the probe.json of seed 2 has no transfer of idm"), std::string::npos) << warnings.text();
+  EXPECT_NE(warnings.text().find("the probe.json of seed 2 has no transfer of idm"), std::string::npos)
+      << warnings.text();
 }
 
 TEST(TransferReport, RefusesWhatCannotBeReadNamingIt) {
   const fs::path none = fresh_dir("none");
   write_run(none, "sac_idm", 1);
-  EXPECT_NE(testing::usage_error_message([&] { transfer_report_table(runs_in(none), "probe.json", false); })
-                .find("no run here has probe.json; `skipframe probe --run DIR --samples 1024 --json > DIR/probe.json`"),
+  EXPECT_NE(testing::usage_error_message([&] {
+              transfer_report_table(runs_in(none), "probe.json", false);
+            }).find("no run here has probe.json; `skipframe probe --run DIR --samples 1024 --json > DIR/probe.json`"),
             std::string::npos);
   // A name with a folder would read one file for every seed.
   for (const std::string name : {"../probe.json", "/tmp/probe.json", "sub/probe.json", ""}) {
-    EXPECT_NE(testing::usage_error_message([&] { transfer_report_table(runs_in(none), name, false); })
-                  .find("allowed: a file name (no folder)"),
+    EXPECT_NE(testing::usage_error_message([&] {
+                transfer_report_table(runs_in(none), name, false);
+              }).find("allowed: a file name (no folder)"),
               std::string::npos)
         << name;
   }
