@@ -52,6 +52,7 @@ std::vector<double> ProbeHook::on_evaluation(const TrainerView& view) {
   options.pixel_samples = s.probe_pixel_samples;
   options.include_best = s.probe_best;
   options.include_transfer = false;  // train.csv has no columns for it
+  options.include_policy_distance = false;  // nor for this
   options.scale = parse_probe_scale(s.probe_scale, "run.probe_scale");
   // Its own stream, so training never sees the probe's draws (in_training_probe_seed).
   options.seed = in_training_probe_seed(s.seed, view.env_steps);

@@ -101,6 +101,30 @@ double rms_action_distance(const std::vector<double>& x, const std::vector<doubl
   return std::sqrt(squared / static_cast<double>(x.size()));
 }
 
+// The agent's mean action at each sample's start observation (o_u).
+std::vector<std::vector<double>> policy_actions(Agent& agent, const TransitionBatch& batch) {
+  std::vector<std::vector<double>> actions(static_cast<std::size_t>(batch.batch_size));
+  Observation observation;
+  observation.kind = batch.kind;
+  const std::size_t width = batch.kind == ObservationKind::Pixels
+                                ? static_cast<std::size_t>(batch.channels) * batch.height * batch.width
+                                : static_cast<std::size_t>(batch.channels);
+  for (int i = 0; i < batch.batch_size; ++i) {
+    const std::size_t from = static_cast<std::size_t>(i) * width;
+    if (batch.kind == ObservationKind::Pixels) {
+      observation.pixels.assign(batch.obs_pixels.begin() + from, batch.obs_pixels.begin() + from + width);
+    } else {
+      observation.states.assign(batch.obs_states.begin() + from, batch.obs_states.begin() + from + width);
+    }
+    actions[i] = agent.act(observation, ActMode::Mean);
+    if (static_cast<int>(actions[i].size()) != batch.action_dim) {
+      throw std::logic_error(fmt::format("probe: the agent acts with {} values, the store's actions have {}",
+                                         actions[i].size(), batch.action_dim));
+    }
+  }
+  return actions;
+}
+
 // Scores the candidates of one view over its samples: each candidate's sequences are replayed
 // from the samples' start states and compared with their recorded end states.
 class ViewScorer {
@@ -126,7 +150,9 @@ class ViewScorer {
         worst_(candidates),
         kept_(std::move(kept)),
         kept_reached_(candidates),
-        kept_action_(candidates) {
+        kept_action_(candidates),
+        policy_totals_(candidates, 0.0),
+        policy_held_(candidates, true) {
     kept_.resize(candidates, false);
     for (std::size_t c = 0; c < candidates; ++c) {
       if (!kept_[c]) continue;
@@ -145,6 +171,10 @@ class ViewScorer {
 
   const double* target(int i) const { return store_.physics_state(frames_[i].second) + 1; }
 
+  // The policy's action at each sample's start (policy_actions): each candidate that holds one
+  // action then gets its distance from it.
+  void measure_policy_distance(std::vector<std::vector<double>> policy) { policy_ = std::move(policy); }
+
   // Replays candidate c's sequence for sample i (offset = l, the env steps since its decision).
   void score(std::size_t c, int i, const ActionSequence& sequence, int offset) {
     const double* start_state = store_.physics_state(frames_[i].first);
@@ -154,6 +184,11 @@ class ViewScorer {
     if (kept_[c] && !sequence.empty()) {
       kept_reached_[c][i] = reached_;
       kept_action_[c][i] = sequence.front();
+    }
+    if (!policy_.empty()) {
+      const bool one_action = std::all_of(sequence.begin(), sequence.end(), [&](const auto& x) { return x == sequence.front(); });
+      policy_held_[c] = policy_held_[c] && one_action && !sequence.empty();
+      if (policy_held_[c]) policy_totals_[c] += rms_action_distance(sequence.front(), policy_[i]);
     }
     const SquaredWindowError squared = squared_window_error(reached_, target(i), scale_.data(), qpos_, qvel_);
     const double error = std::sqrt(squared.total / (qpos_ + qvel_));
@@ -224,6 +259,7 @@ class ViewScorer {
     error.reward_error = rewards_error_[c] / n;
     error.worst = worst_[c];
     if (rendered_ > 0) error.pixel_error = pixel_totals_[c] / rendered_;
+    if (!policy_.empty() && policy_held_[c]) error.policy_distance = policy_totals_[c] / n;
     return error;
   }
 
@@ -243,6 +279,9 @@ class ViewScorer {
   std::vector<bool> kept_;
   std::vector<std::vector<std::vector<double>>> kept_reached_;  // [candidate][sample]: the full state reached
   std::vector<std::vector<std::vector<double>>> kept_action_;   // [candidate][sample]: the sequence's first action
+  std::vector<std::vector<double>> policy_;                     // [sample]: the policy's action at o_u; empty: none
+  std::vector<double> policy_totals_;
+  std::vector<bool> policy_held_;  // [candidate]: every sequence so far held one action
   std::vector<double> start_, reached_;
   std::vector<std::uint8_t> frame_;
 };
@@ -317,6 +356,7 @@ std::map<std::string, CandidateError> probe_d1(ReplayStore& store, PhysicsReplay
   std::vector<bool> kept(names.size(), transfer != nullptr);
   kept.back() = false;
   ViewScorer scorer(env, store, samples.batch, samples.frames, samples.positions, samples.scale, names.size(), 0, kept);
+  if (options.include_policy_distance) scorer.measure_policy_distance(policy_actions(agent, samples.batch));
   for (int i = 0; i < n; ++i) {
     // Frames are stored at every env step: the id difference is the window's steps.
     const int steps = static_cast<int>(samples.frames[i].second - samples.frames[i].first);
@@ -421,6 +461,8 @@ nlohmann::json candidates_json(const std::map<std::string, CandidateError>& cand
                       {"coordinate", worst.coordinate},   {"deviation", worst.deviation},
                       {"scale", worst.scale}};
     entry["pixel_error"] = found->second.pixel_error ? nlohmann::json(*found->second.pixel_error) : nlohmann::json();
+    entry["policy_distance"] =
+        found->second.policy_distance ? nlohmann::json(*found->second.policy_distance) : nlohmann::json();
     out[name] = entry;
   }
   return out;
@@ -528,6 +570,7 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, PhysicsReplay& env, Agent& 
     kept[c] = names[c] == "best" || d1_label;
   }
   ViewScorer scorer(env, store, batch, samples.frames, samples.positions, samples.scale, names.size(), rendered, kept);
+  if (options.include_policy_distance) scorer.measure_policy_distance(policy_actions(agent, batch));
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int i = 0; i < n; ++i) {
     const std::vector<double> first_action = row_of(batch.window_first_actions, i, a);

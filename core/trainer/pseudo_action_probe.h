@@ -19,7 +19,9 @@
 //
 // Each candidate's error is also split into its qpos part and its qvel part (position_error,
 // velocity_error: the same root mean square over those coordinates only), and reward_error is
-// |the rewards summed along the replayed window - the recorded sum|. The d1 view scores the
+// |the rewards summed along the replayed window - the recorded sum|. policy_distance is how far a
+// constant candidate lies from what the run's policy does there: the root mean square over action
+// dimensions of (the candidate's action - the agent's mean action at o_u). The d1 view scores the
 // candidates that apply on D1 windows (constant actions, known exactly): recorded (0 by
 // construction), the relabelers that label canonical batches (an IDM: its accuracy on its own
 // training distribution) and random, so that D1 accuracy and D2 transfer can be told apart.
@@ -77,6 +79,8 @@ struct ProbeOptions {
   // false: no transfer (LabelTransfer), which keeps reached states and replays the held windows;
   // the other numbers are unchanged. The trainer logs none, so it asks for none.
   bool include_transfer = true;
+  // false: no policy_distance (one forward pass of the actor a sample and view).
+  bool include_policy_distance = true;
   ProbeScale scale = ProbeScale::Samples;
   // false: the store's simulator states lack the episode's model values (an older binary's
   // layout, completed with other values: EnvSpec::episode_model_in_dynamics is false). The states
@@ -104,6 +108,10 @@ struct CandidateError {
   double reward_error = 0.0;        // mean |replayed reward sum - recorded reward sum|
   WorstSample worst;
   std::optional<double> pixel_error;  // absent when nothing was rendered
+  // The mean over samples of the RMS over action dimensions of (the candidate's action - the
+  // agent's mean action at the sample's start observation); absent for a candidate that is not
+  // one action held (D2's recorded) or when not asked for (ProbeOptions::include_policy_distance).
+  std::optional<double> policy_distance;
 };
 
 // How well a label that also labels D1 (an IDM) transfers from D1 to D2, every state in the D2
@@ -167,7 +175,8 @@ ProbeResult probe_pseudo_actions(ReplayStore& store, PhysicsReplay& env, Agent& 
 // {"samples": N, "scale": "samples" or "d2", "pixel_samples": P, "action_repeat": K, "env_steps": E,
 // "candidates": {"recorded": {"state_error": mean, "median_state_error": m, "position_error": p,
 // "velocity_error": v, "reward_error": r, "worst": {"state_error", "d2_position", "env_step", "offset",
-// "coordinate", "deviation", "scale"}, "pixel_error": y or null}, ..., "idm": {...} or null},
+// "coordinate", "deviation", "scale"}, "pixel_error": y or null, "policy_distance": d or null}, ...,
+// "idm": {...} or null},
 // "d1": {"recorded": {...}, "idm": {...} or null, "random": {...}} or null,
 // "transfer": {"idm": {"d1_state_error", "d2_state_from_best", "d1_action_error", "d2_action_from_best",
 // "held_state_error", "held_action_error" (null where not measured)}} or null}; reward_error is null

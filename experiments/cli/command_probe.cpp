@@ -285,7 +285,8 @@ void run_probe_command(const ProbeArgs& args) {
              settings.task, settings.method, settings.obs, settings.seed,
              logged ? "as the trainer probed it at" : "checkpoint at", result.env_steps, result.samples,
              result.action_repeat, result.pixel_samples, scale_text(result.scale));
-  std::vector<std::string> header = {"candidate", "state_error", "median", "pixel_error", "worst", "worst sample"};
+  std::vector<std::string> header = {"candidate", "state_error", "median", "pixel_error", "from policy", "worst",
+                                     "worst sample"};
   if (logged) {
     // Scored another way than the trainer scored it, train.csv's column is named by its scale.
     header.insert(header.begin() + 2, result.scale == logged_scale
@@ -300,13 +301,14 @@ void run_probe_command(const ProbeArgs& args) {
       const bool idm_left_out = name == "idm" && logged && logged->state_error.count("idm") > 0;
       const char* best_why = args.no_best ? "(--no-best)" : "(run.probe_best = false)";
       const char* why = name == "best" ? best_why : idm_left_out ? "(not this step's IDM)" : "(not in this run)";
-      row = {name, why, "-", "-", "-", "-"};
+      row = {name, why, "-", "-", "-", "-", "-"};
     } else {
       const CandidateError& error = found->second;
       row = {name,
              fmt::format("{:.4g}", error.state_error),
              fmt::format("{:.4g}", error.median_state_error),
              error_text(error.pixel_error),
+             error_text(error.policy_distance),
              fmt::format("{:.4g}", error.worst.state_error),
              worst_text(error.worst)};
     }
@@ -320,6 +322,8 @@ void run_probe_command(const ProbeArgs& args) {
   align.front() = ColumnAlign::Left;
   align.back() = ColumnAlign::Left;
   fmt::print("{}", format_table(header, rows, align, TableStyle::Plain));
+  fmt::print("from policy: the candidate's action against the policy's mean action at the transition's start, root mean "
+             "square over action dimensions (- for the recorded sequence, which switches action)\n");
   for (const auto& [name, label] : result.transfer) {
     fmt::print("{} from D1 to D2 (states in D2's scale): on D1 {:.4g} from the recorded action's end state, on D2 {:.4g} "
                "from best's (whose own error, {:.4g}, bounds the floor from above); its action {:.4g} from the recorded one on D1, "

@@ -7,7 +7,8 @@
 // --probe-error picks the errors); with --improvement, how often a run of one method beats a run
 // of another (improvement_report.h); with --iqm, each method's interquartile mean of normalised
 // returns across tasks (iqm_report.h); with --transfer FILE, the probe files' D1-to-D2 transfer of
-// each label (transfer_report.h). --by separates the runs of a method by a setting's value
+// each label (transfer_report.h); with --probe --probe-file FILE, the probe tables from the probe
+// files kept in the run directories. --by separates the runs of a method by a setting's value
 // (run_results.h, group_runs).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -36,6 +37,8 @@ struct ReportArgs {
   bool cost = false;
   bool probe = false;
   std::vector<std::string> probe_errors;  // with --probe: which errors (probe_error_kinds())
+  std::string probe_file;                 // with --probe: read from this probe file in each run directory
+  bool probe_file_given = false;          // --probe-file "" is refused, not taken for train.csv
   bool improvement = false;
   bool iqm = false;
   std::string transfer;  // with --transfer: the probe file's name in each run directory
@@ -57,6 +60,11 @@ void run_report(const ReportArgs& args) {
   const std::vector<CurveGroup> runs = group_runs(load_runs({args.paths.begin(), args.paths.end()}), args.by);
   if (args.transfer_given) {
     fmt::print("{}", transfer_report_table(runs, args.transfer, args.markdown));
+    return;
+  }
+  if (args.probe_file_given) {
+    // Without --at, the files' env steps.
+    fmt::print("{}", probe_report_table(runs, steps, args.markdown, args.probe_errors, args.probe_file));
     return;
   }
   if (!args.at_given) steps = default_report_steps(runs);
@@ -98,9 +106,15 @@ void add_report_command(CLI::App& app) {
                     "Print the pseudo-action probe's errors logged in train.csv (run.probe_samples) instead");
   command->add_option("--probe-error", args->probe_errors,
                       "With --probe: the errors to show, comma-separated: state_error (default; and pixel_error for "
-                      "pixel runs), position_error, velocity_error, reward_error, pixel_error")
+                      "pixel runs), position_error, velocity_error, reward_error, pixel_error; with --probe-file also "
+                      "policy_distance")
       ->delimiter(',')
       ->allow_extra_args(false)
+      ->needs(command->get_option("--probe"));
+  command
+      ->add_option("--probe-file", args->probe_file,
+                   "With --probe: read each run's probe from this file in its directory (`skipframe probe --run DIR "
+                   "--json > DIR/FILE`) instead of train.csv; without --at, at the files' env steps")
       ->needs(command->get_option("--probe"));
   command->add_flag("--improvement", args->improvement,
                     "Print, for every pair of methods, how often a run of one beats a run of the other at those "
@@ -123,9 +137,10 @@ void add_report_command(CLI::App& app) {
   // One checkpoint a file: no steps; and no peers, who have no probe files.
   for (auto* other : {cost, probe, improvement, iqm, at, command->get_option("--reference")}) transfer->excludes(other);
   command->get_option("--by")->excludes(cost);  // the cost table groups by task, method and variant alone
-  command->callback([args, at, transfer] {
+  command->callback([args, at, transfer, probe_file = command->get_option("--probe-file")] {
     args->at_given = at->count() > 0;
     args->transfer_given = transfer->count() > 0;
+    args->probe_file_given = probe_file->count() > 0;
     run_report(*args);
   });
 }

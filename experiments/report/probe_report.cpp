@@ -17,6 +17,7 @@
 #include "core/util/env_step_text.h"
 #include "core/util/text_table.h"
 #include "core/trainer/pseudo_action_probe.h"
+#include "experiments/report/transfer_report.h"
 
 namespace skipframe {
 
@@ -42,6 +43,43 @@ ProbeRows read_probe_rows(const std::filesystem::path& run_directory) {
   return rows;
 }
 
+ProbeRows read_probe_file_rows(const std::filesystem::path& file) {
+  const nlohmann::json json = read_json_object_file(file);
+  const auto view = [&](const char* key) -> const nlohmann::json& {
+    if (!json.contains(key) || !(json[key].is_object() || json[key].is_null())) {
+      usage_error("{}: {} = {}; allowed: an object (a file of one checkpoint, `skipframe probe --run DIR --json`, "
+                  "without --every-evaluation)",
+                  file.string(), key, json.contains(key) ? json[key].dump() : "(missing)");
+    }
+    return json[key];
+  };
+  const nlohmann::json& candidates = view("candidates");
+  const nlohmann::json& d1 = json.contains("d1") ? view("d1") : nlohmann::json();
+  if (!json.contains("env_steps") || !json["env_steps"].is_number_integer()) {
+    usage_error("{}: env_steps = {}; allowed: an integer", file.string(),
+                json.contains("env_steps") ? json["env_steps"].dump() : "(missing)");
+  }
+  ProbeRows rows;
+  std::map<std::string, double>& values = rows[json["env_steps"].get<std::int64_t>()];
+  for (const auto& [prefix, entries] : {std::pair<std::string, const nlohmann::json*>{"probe_", &candidates},
+                                        std::pair<std::string, const nlohmann::json*>{"probe_d1_", &d1}}) {
+    if (entries->is_null()) continue;
+    for (const auto& [candidate, measures] : entries->items()) {
+      if (measures.is_null()) continue;  // a candidate the run has not (idm without an IDM)
+      for (const std::string& kind : probe_error_kinds()) {
+        if (!measures.contains(kind)) continue;  // a measure added after the file was written
+        const nlohmann::json& value = measures[kind];
+        if (!value.is_number() && !value.is_null()) {
+          usage_error("{}: {}.{}.{} = {}; allowed: a number, or null", file.string(),
+                      prefix == "probe_" ? "candidates" : "d1", candidate, kind, value.dump());
+        }
+        values[prefix + candidate + "_" + kind] = value.is_null() ? std::nan("") : value.get<double>();
+      }
+    }
+  }
+  return rows;
+}
+
 namespace {
 
 // The run.probe_scale a run's probes were logged with ("samples" for a run begun before the
@@ -53,12 +91,14 @@ std::string logged_probe_scale(const std::filesystem::path& source) {
   return Config::load_file(config).get_string("run.probe_scale", "samples");
 }
 
-// The scale all of a group's seeds logged with: a mean over seeds scaled two ways would mix two
-// measures, so that is refused, naming a run of each.
-std::string group_probe_scale(const CurveGroup& group) {
+// The scale all of a group's seeds logged with (`seed_scales`, one a seed: its config's
+// run.probe_scale or its probe file's scale; empty for none): a mean over seeds scaled two ways
+// would mix two measures, so that is refused, naming a run of each.
+std::string group_probe_scale(const CurveGroup& group, const std::vector<std::string>& seed_scales) {
   std::string scale, first_source;
-  for (const SeedCurve& seed : group.seeds) {
-    const std::string seed_scale = logged_probe_scale(seed.source);
+  for (std::size_t k = 0; k < group.seeds.size(); ++k) {
+    const SeedCurve& seed = group.seeds[k];
+    const std::string& seed_scale = seed_scales[k];
     if (seed_scale.empty()) continue;
     if (scale.empty()) {
       scale = seed_scale;
@@ -110,7 +150,7 @@ CurveGroup candidate_curve(const CurveGroup& group, const std::vector<ProbeRows>
 
 const std::vector<std::string>& probe_error_kinds() {
   static const std::vector<std::string> kinds = {"state_error", "position_error", "velocity_error", "reward_error",
-                                                 "pixel_error"};
+                                                 "pixel_error",  "policy_distance"};
   return kinds;
 }
 
@@ -119,7 +159,7 @@ void check_probe_error_kind(const std::string& kind, const std::string& option) 
   if (std::find(kinds.begin(), kinds.end(), kind) != kinds.end()) return;
   // "reward" is the likeliest slip: the errors are named as train.csv's columns end.
   const bool short_name = std::find(kinds.begin(), kinds.end(), kind + "_error") != kinds.end();
-  usage_error("{} {}: not an error the probe logs; allowed: {}{}", option, kind, fmt::join(kinds, ", "),
+  usage_error("{} {}: not a measure the probe gives; allowed: {}{}", option, kind, fmt::join(kinds, ", "),
               short_name ? fmt::format(" (did you mean '{}_error'?)", kind) : did_you_mean(kind, kinds));
 }
 
@@ -163,6 +203,7 @@ void warn_of_unfaithful_replays(const std::vector<CurveGroup>& runs, const std::
       double worst = 0.0;
       for (const ProbeRows& seed : probes[g]) {
         for (const auto& [step, values] : seed) {
+          if (kind == "policy_distance") continue;  // the recorded action is not the policy's
           for (const char* view : {"probe_recorded_", "probe_d1_recorded_"}) {
             const auto found = values.find(view + kind);
             if (found != values.end() && !std::isnan(found->second)) worst = std::max(worst, found->second);
@@ -183,17 +224,52 @@ std::string kind_word(const std::string& kind) { return kind.substr(0, kind.find
 
 }  // namespace
 
-std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::vector<std::int64_t>& steps,
-                               bool markdown, std::vector<std::string> kinds) {
+std::string probe_report_table(const std::vector<CurveGroup>& runs, std::vector<std::int64_t> steps, bool markdown,
+                               std::vector<std::string> kinds, const std::string& probe_file) {
   for (const std::string& kind : kinds) check_probe_error_kind(kind, "--probe-error");
-  // Which errors some run measured, and whether any logged the d1 view, in one pass over the probes.
+  const bool from_files = !probe_file.empty();
+  if (from_files) check_probe_file_name(probe_file, "--probe-file");
+  // Each seed's probes and scale, from train.csv and config.toml or from its probe file.
   std::vector<std::vector<ProbeRows>> probes(runs.size());
+  std::vector<std::vector<std::string>> seed_scales(runs.size());
+  std::set<std::int64_t> file_steps;
+  for (std::size_t g = 0; g < runs.size(); ++g) {
+    std::vector<std::int64_t> unprobed;
+    for (const SeedCurve& seed : runs[g].seeds) {
+      if (!from_files) {
+        probes[g].push_back(read_probe_rows(seed.source));
+        seed_scales[g].push_back(logged_probe_scale(seed.source));
+        continue;
+      }
+      const std::filesystem::path file = std::filesystem::path(seed.source) / probe_file;
+      if (runs[g].reference || !std::filesystem::is_regular_file(file)) {
+        if (!runs[g].reference) unprobed.push_back(seed.seed);
+        probes[g].emplace_back();
+        seed_scales[g].emplace_back();
+        continue;
+      }
+      const ProbeTransfer header = read_probe_transfer(file);
+      check_probe_file_names_its_run(header, file, runs[g], seed);
+      probes[g].push_back(read_probe_file_rows(file));
+      seed_scales[g].push_back(header.scale);
+      file_steps.insert(header.env_steps);
+    }
+    if (!unprobed.empty()) {
+      spdlog::warn("{} on {}: {} no {}, left out", runs[g].label, runs[g].task, seeds_have(unprobed), probe_file);
+    }
+  }
+  if (from_files && file_steps.empty()) {
+    usage_error("--probe-file {}: no run here has it; `skipframe probe --run DIR --samples 1024 --json > DIR/{}` makes "
+                "one from a run's checkpoint",
+                probe_file, probe_file);
+  }
+  if (from_files && steps.empty()) steps.assign(file_steps.begin(), file_steps.end());
+  // Which errors some run measured, and whether any logged the d1 view, in one pass over the probes.
   std::set<std::string> logged_kinds;
   bool any_d1 = false;
   for (std::size_t g = 0; g < runs.size(); ++g) {
-    for (const SeedCurve& seed : runs[g].seeds) {
-      probes[g].push_back(read_probe_rows(seed.source));
-      for (const auto& [step, values] : probes[g].back()) {
+    for (const ProbeRows& seed_probes : probes[g]) {
+      for (const auto& [step, values] : seed_probes) {
         for (const auto& [name, value] : values) {
           if (std::isnan(value)) continue;
           for (const std::string& kind : probe_error_kinds()) {
@@ -208,10 +284,14 @@ std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::v
   }
   // A kind asked for that no run logged would be a table of dashes.
   for (const std::string& kind : kinds) {
-    if (logged_kinds.count(kind) == 0) {
-      usage_error("--probe-error {}: none of the {} run groups logged it (runs trained before the probe measured it, "
-                  "or a state run's pixel error)", kind, runs.size());
+    if (logged_kinds.count(kind) != 0) continue;
+    if (kind == "policy_distance" && !from_files) {
+      usage_error("--probe-error policy_distance: the trainer logs no policy distance; it is in the files of `skipframe "
+                  "probe --run DIR --json > DIR/FILE`, read with --probe-file FILE");
     }
+    usage_error("--probe-error {}: none of the {} run groups {} it (runs trained before the probe measured it, "
+                "or a state run's pixel error)",
+                kind, runs.size(), from_files ? "has in " + probe_file : std::string("logged"));
   }
   // By default the state error, and the pixel error when some pixel run rendered.
   if (kinds.empty()) {
@@ -221,7 +301,7 @@ std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::v
   std::vector<std::string> scales(runs.size());
   std::vector<std::string> distinct_scales;
   for (std::size_t g = 0; g < runs.size(); ++g) {
-    scales[g] = group_probe_scale(runs[g]);
+    scales[g] = group_probe_scale(runs[g], seed_scales[g]);
     const bool seen = std::find(distinct_scales.begin(), distinct_scales.end(), scales[g]) != distinct_scales.end();
     if (!scales[g].empty() && !seen) distinct_scales.push_back(scales[g]);
   }
@@ -255,20 +335,28 @@ std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::v
     text += "\nOn D1 windows (the d1 view: the action held for the window known exactly), the same samples count:\n\n" +
             table(probe_d1_candidate_names(), d1_kinds, "d1_");
   }
+  const std::string scale_setting = from_files ? "probe --scale" : "run.probe_scale";
+  const std::string set_to = from_files ? " " : " = ";
   const std::string scale_note =
       scale_column ? "each coordinate scaled by the spread of the recorded end states over the probed samples "
-                     "(samples) or over every D2 transition drawn from (d2), as the scale column says (run.probe_scale)"
+                     "(samples) or over every D2 transition drawn from (d2), as the scale column says (" +
+                         scale_setting + ")"
       : distinct_scales.size() == 1 && distinct_scales.front() == "d2"
-          ? "each coordinate scaled by the spread of the recorded end states over every D2 transition drawn from "
-            "(run.probe_scale = d2)"
-          : "each coordinate scaled by the spread of the recorded end states over the probed samples "
-            "(run.probe_scale = samples)";
+          ? "each coordinate scaled by the spread of the recorded end states over every D2 transition drawn from (" +
+                scale_setting + set_to + "d2)"
+          : "each coordinate scaled by the spread of the recorded end states over the probed samples (" +
+                scale_setting + set_to + "samples)";
   return text +
          "\nPseudo-action probe (docs/probe.md): the error reached by replaying skipped-frame transitions with each "
          "candidate action (" + fmt::format("{}", fmt::join(kinds, ", ")) + "; state, position and velocity errors "
-         "normalised, " + scale_note + "; the reward error |replayed reward sum - recorded sum|); mean ± population "
-         "std over seeds (seeds counted), each seed's last probe at or before the step. recorded is the zero-error "
-         "check; - where not measured (idm: agents without an IDM" +
+         "normalised, " + scale_note + "; the reward error |replayed reward sum - recorded sum|" +
+         (std::find(kinds.begin(), kinds.end(), "policy_distance") != kinds.end()
+              ? "; the policy distance: the candidate's action against the policy's mean action at the transition's "
+                "start, root mean square over action dimensions, - for the recorded sequence where it switches action"
+              : "") +
+         "); mean ± population std over seeds (seeds counted), each seed's " +
+         (from_files ? "probe in its " + probe_file : std::string("last probe at or before the step")) +
+         ". recorded is the zero-error check; - where not measured (idm: agents without an IDM" +
          (d1_table ? "; the D1 table: runs trained before the d1 view" : "") + ").\n";
 }
 
@@ -276,9 +364,13 @@ std::vector<CurveGroup> probe_curves(const std::vector<CurveGroup>& runs, const 
   std::vector<CurveGroup> curves;
   for (const CurveGroup& group : runs) {
     if (group.reference) continue;
-    group_probe_scale(group);  // refuses a group whose seeds logged with different scales
     std::vector<ProbeRows> seeds;
-    for (const SeedCurve& seed : group.seeds) seeds.push_back(read_probe_rows(seed.source));
+    std::vector<std::string> seed_scales;
+    for (const SeedCurve& seed : group.seeds) {
+      seeds.push_back(read_probe_rows(seed.source));
+      seed_scales.push_back(logged_probe_scale(seed.source));
+    }
+    group_probe_scale(group, seed_scales);  // refuses a group whose seeds logged with different scales
     // D2's candidates, then the d1 view's ("idm (D1)"), which renders nothing: no pixel error.
     std::vector<std::pair<std::string, std::string>> columns;  // (column's candidate, label)
     for (const std::string& candidate : probe_candidate_names()) columns.emplace_back(candidate, candidate);

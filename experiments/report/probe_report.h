@@ -28,14 +28,26 @@ ProbeRows read_probe_rows(const std::filesystem::path& run_directory);
 // `kinds` are probe_error_kinds() (empty: state_error, and pixel_error where a pixel run rendered);
 // each kind gets its columns. Where some run logged the d1 view, a second table gives it (every kind
 // but pixel_error: the d1 view renders nothing).
-std::string probe_report_table(const std::vector<CurveGroup>& runs, const std::vector<std::int64_t>& steps,
-                               bool markdown, std::vector<std::string> kinds = {});
+// With `probe_file` (a file name, no folder) the probes are read from that file in each run
+// directory (`skipframe probe --run DIR --json > DIR/FILE`, one checkpoint each) instead of
+// train.csv, and its scale from the file; empty `steps` then means the files' env steps. Seeds
+// without the file are named on stderr, a line per group. UsageError for a name with a folder in
+// it, when no run has the file, and for a file that is not one checkpoint's probe or names another
+// run (read_probe_transfer, check_probe_file_names_its_run).
+std::string probe_report_table(const std::vector<CurveGroup>& runs, std::vector<std::int64_t> steps, bool markdown,
+                               std::vector<std::string> kinds = {}, const std::string& probe_file = "");
 
-// The errors the probe logs per candidate (train.csv's probe_<candidate>_<kind>): state_error,
-// position_error, velocity_error, reward_error, pixel_error.
+// A probe file's candidates as ProbeRows: its env step -> probe_<candidate>_<kind> and
+// probe_d1_<candidate>_<kind> (null: NaN). UsageError naming the file, key and value for a file
+// without candidates (an --every-evaluation file) or a value that is not a number or null.
+ProbeRows read_probe_file_rows(const std::filesystem::path& file);
+
+// The measures the probe gives per candidate (train.csv's probe_<candidate>_<kind>): state_error,
+// position_error, velocity_error, reward_error, pixel_error; and policy_distance, in probe files
+// only (`skipframe probe --json`).
 const std::vector<std::string>& probe_error_kinds();
 
-// UsageError "OPTION KIND: not an error the probe logs; allowed: ..." unless `kind` is one of them.
+// UsageError "OPTION KIND: not a measure the probe gives; allowed: ..." unless `kind` is one of them.
 void check_probe_error_kind(const std::string& kind, const std::string& option);
 
 // The probe's trend over training as curves for plot_learning_curves: one group per run group

@@ -122,12 +122,6 @@ std::string listed(const std::set<long long>& values, bool env_steps) {
   return fmt::format("{}", fmt::join(parts, ", "));
 }
 
-// "seed 3 has" or "seeds 1, 2 have".
-std::string seeds_have(const std::vector<std::int64_t>& seeds) {
-  return fmt::format("seed{} {} ha{}", seeds.size() == 1 ? "" : "s", fmt::join(seeds, ", "),
-                     seeds.size() == 1 ? "s" : "ve");
-}
-
 // What one group's seeds must share, and the seed that set it, for the messages.
 struct GroupProbe {
   std::string source;
@@ -146,9 +140,10 @@ void check_alike(const GroupProbe& first, const ProbeTransfer& file, const std::
   if (file.samples != first.samples) refuse("samples", std::to_string(first.samples), std::to_string(file.samples));
 }
 
-// A file copied from another run would be counted as this one's seed.
-void check_names_its_run(const ProbeTransfer& file, const std::filesystem::path& path, const CurveGroup& group,
-                         const SeedCurve& seed) {
+}  // namespace
+
+void check_probe_file_names_its_run(const ProbeTransfer& file, const std::filesystem::path& path, const CurveGroup& group,
+                                    const SeedCurve& seed) {
   const auto refuse = [&](const char* key, const std::string& says, const std::string& run) {
     usage_error("{}: {} = {}, but it lies in a run of {} {}; a probe file belongs in the run it probed", path.string(),
                 key, says, key, run);
@@ -160,7 +155,17 @@ void check_names_its_run(const ProbeTransfer& file, const std::filesystem::path&
   if (file.seed >= 0 && file.seed != seed.seed) refuse("seed", std::to_string(file.seed), std::to_string(seed.seed));
 }
 
-}  // namespace
+std::string seeds_have(const std::vector<std::int64_t>& seeds) {
+  return fmt::format("seed{} {} ha{}", seeds.size() == 1 ? "" : "s", fmt::join(seeds, ", "),
+                     seeds.size() == 1 ? "s" : "ve");
+}
+
+void check_probe_file_name(const std::string& file_name, const std::string& option) {
+  if (file_name.empty() || std::filesystem::path(file_name).filename() != file_name) {
+    usage_error("{} {}: allowed: a file name (no folder), looked up in each run directory, such as probe-1024.json",
+                option, file_name.empty() ? "\"\"" : file_name);
+  }
+}
 
 ProbeTransfer read_probe_transfer(const std::filesystem::path& file) {
   nlohmann::json json = read_json_object_file(file);
@@ -198,12 +203,7 @@ ProbeTransfer read_probe_transfer(const std::filesystem::path& file) {
 }
 
 std::string transfer_report_table(const std::vector<CurveGroup>& runs, const std::string& file_name, bool markdown) {
-  if (file_name.empty() || std::filesystem::path(file_name).filename() != file_name) {
-    usage_error(
-        "--transfer {}: allowed: a file name (no folder), looked up in each run directory, such as "
-        "probe-1024.json",
-        file_name.empty() ? "\"\"" : file_name);
-  }
+  check_probe_file_name(file_name, "--transfer");
   std::vector<LabelSeeds> rows;
   std::string scale, scale_source;  // every file's, and the first file that had it
   std::set<long long> samples, env_steps;
@@ -221,7 +221,7 @@ std::string transfer_report_table(const std::vector<CurveGroup>& runs, const std
         continue;
       }
       const ProbeTransfer transfer = read_probe_transfer(file);
-      check_names_its_run(transfer, file, group, seed);
+      check_probe_file_names_its_run(transfer, file, group, seed);
       if (first.source.empty()) {
         first = {seed.source, transfer.samples, transfer.env_steps};
       } else {

@@ -7,6 +7,7 @@
 // held windows leave to the switching windows, (D2 - held) / (D2 - D1): of the means where
 // D1 < held < D2 there, with the seeds' own shares beside it. One table in states (each coordinate
 // in the D2 view's scale), one in actions (docs/probe.md, "From D1 to D2").
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -37,6 +38,18 @@ struct ProbeTransfer {
 // measure is not a finite number >= 0. A `transfer` of null (no label to transfer: agents without
 // an IDM, or `probe --no-best`) gives no labels.
 ProbeTransfer read_probe_transfer(const std::filesystem::path& file);
+
+// "seed 3 has" or "seeds 1, 2 have", for the messages about probe files.
+std::string seeds_have(const std::vector<std::int64_t>& seeds);
+
+// UsageError, naming `option`, unless `file_name` is a file name with no folder in it (a path would
+// read one file for every seed).
+void check_probe_file_name(const std::string& file_name, const std::string& option);
+
+// UsageError when the probe file at `path` names another task, method or seed than the run `seed`
+// of `group` it lies in: a file copied from another run would be counted as this one's seed.
+void check_probe_file_names_its_run(const ProbeTransfer& file, const std::filesystem::path& path, const CurveGroup& group,
+                                    const SeedCurve& seed);
 
 // The two tables. `file_name` is a file name (no folder) looked up in each seed's run directory.
 // Seeds without it, or without a label their group's other seeds have, are named on stderr (a

@@ -62,6 +62,17 @@ TEST(ProbeCommand, SacIdmRunGivesEveryCandidate) {
   }
   EXPECT_LT(candidates["recorded"]["state_error"].get<double>(), 1e-5);
   EXPECT_GT(candidates["idm"]["state_error"].get<double>(), 0.0);
+  // Each one-action candidate's distance from the policy's mean action; the recorded sequence
+  // switches action, so it has none on D2, and one on D1, where it holds one action.
+  EXPECT_TRUE(candidates["recorded"]["policy_distance"].is_null()) << candidates["recorded"].dump();
+  for (const char* name : {"idm", "average", "best", "hold", "random"}) {
+    ASSERT_TRUE(candidates[name]["policy_distance"].is_number()) << name;
+    EXPECT_GT(candidates[name]["policy_distance"].get<double>(), 0.0) << name;
+    EXPECT_LE(candidates[name]["policy_distance"].get<double>(), 2.0) << name;  // actions lie in [-1, 1]
+  }
+  for (const char* name : {"recorded", "idm", "random"}) {
+    ASSERT_TRUE(report["d1"][name]["policy_distance"].is_number()) << name;
+  }
   // The searched constant starts from the average and keeps only improvements.
   EXPECT_LE(candidates["best"]["state_error"].get<double>(), candidates["average"]["state_error"].get<double>());
   EXPECT_GT(candidates["random"]["state_error"].get<double>(), candidates["recorded"]["state_error"].get<double>());
@@ -122,6 +133,47 @@ TEST(ProbeCommand, SacIdmRunGivesEveryCandidate) {
   EXPECT_EQ(missing.exit_status, 2);
   EXPECT_NE(missing.err.find("no run here has probe-1024.json"), std::string::npos) << missing.err;
 
+  // report --probe --probe-file reads the probe file kept in the run: without --at, at its env step.
+  const auto from_file = run_skipframe("report " + dir + " --probe --probe-file probe-64.json --probe-error "
+                                       "policy_distance,state_error --markdown");
+  ASSERT_EQ(from_file.exit_status, 0) << from_file.err;
+  const auto headers = testing::markdown_rows(from_file.out, "task");
+  const auto file_rows = testing::markdown_rows(from_file.out, "cartpole-swingup");
+  ASSERT_EQ(headers.size(), 2u) << from_file.out;  // D2's table and the d1 view's
+  ASSERT_EQ(file_rows.size(), 2u) << from_file.out;
+  const auto file_cell = [&](std::size_t table, const std::string& header) {
+    const auto at = std::find(headers[table].begin(), headers[table].end(), header);
+    EXPECT_NE(at, headers[table].end()) << header << "\n" << from_file.out;
+    return at == headers[table].end() ? std::string() : file_rows[table].at(at - headers[table].begin());
+  };
+  const auto seed_cell = [](const nlohmann::json& value) { return fmt::format("{:.3g} ± 0 (1)", value.get<double>()); };
+  EXPECT_EQ(file_rows[0].at(2), "600") << from_file.out;
+  EXPECT_EQ(file_cell(0, "hold (policy)"), seed_cell(candidates["hold"]["policy_distance"]));
+  EXPECT_EQ(file_cell(0, "average (policy)"), seed_cell(candidates["average"]["policy_distance"]));
+  EXPECT_EQ(file_cell(0, "recorded (policy)"), "-");
+  EXPECT_EQ(file_cell(0, "idm (state)"), seed_cell(candidates["idm"]["state_error"]));
+  EXPECT_EQ(file_cell(1, "recorded (policy)"), seed_cell(report["d1"]["recorded"]["policy_distance"]));
+  EXPECT_NE(from_file.out.find("each seed's probe in its probe-64.json"), std::string::npos) << from_file.out;
+  // The trainer logs no policy distance; a file no run has, a path and a copied file are refused.
+  const auto not_logged = run_skipframe("report " + dir + " --probe --probe-error policy_distance");
+  EXPECT_EQ(not_logged.exit_status, 2);
+  EXPECT_NE(not_logged.err.find("--probe-file FILE"), std::string::npos) << not_logged.err;
+  const auto no_file = run_skipframe("report " + dir + " --probe --probe-file probe-1024.json");
+  EXPECT_EQ(no_file.exit_status, 2);
+  EXPECT_NE(no_file.err.find("--probe-file probe-1024.json: no run here has it"), std::string::npos) << no_file.err;
+  const auto with_folder = run_skipframe("report " + dir + " --probe --probe-file " + dir + "/probe-64.json");
+  EXPECT_EQ(with_folder.exit_status, 2);
+  EXPECT_NE(with_folder.err.find("allowed: a file name (no folder)"), std::string::npos) << with_folder.err;
+  {
+    nlohmann::json copied = report;
+    copied["seed"] = 5;
+    std::ofstream(dir + "/probe-copied.json") << copied.dump();
+  }
+  const auto copied = run_skipframe("report " + dir + " --probe --probe-file probe-copied.json");
+  EXPECT_EQ(copied.exit_status, 2);
+  EXPECT_NE(copied.err.find("seed = 5, but it lies in a run of seed 2"), std::string::npos) << copied.err;
+  EXPECT_EQ(run_skipframe("report " + dir + " --probe-file probe-64.json").exit_status, 2) << "needs --probe";
+
   // report --probe: the trainer's probe at its final evaluation (env step 600), one seed; a step
   // the run has not reached has no value.
   const auto probes = run_skipframe("report " + dir + " --probe --at 600,700");
@@ -158,8 +210,9 @@ TEST(ProbeCommand, SacIdmRunGivesEveryCandidate) {
   EXPECT_NE(errors.out.find("On D1 windows"), std::string::npos) << errors.out;
   const auto bad_error = run_skipframe("report " + dir + " --probe --probe-error reward");
   EXPECT_EQ(bad_error.exit_status, 2);
-  EXPECT_NE(bad_error.err.find("--probe-error reward: not an error the probe logs; allowed: state_error, "
-                               "position_error, velocity_error, reward_error, pixel_error (did you mean 'reward_error'?)"),
+  EXPECT_NE(bad_error.err.find("--probe-error reward: not a measure the probe gives; allowed: state_error, "
+                               "position_error, velocity_error, reward_error, pixel_error, policy_distance (did you mean "
+                               "'reward_error'?)"),
             std::string::npos)
       << bad_error.err;
   EXPECT_EQ(run_skipframe("report " + dir + " --probe-error reward_error").exit_status, 2) << "needs --probe";
@@ -178,7 +231,7 @@ TEST(ProbeCommand, SacIdmRunGivesEveryCandidate) {
   }
   const auto bad_kind = run_skipframe("plot " + dir + " --probe state --out " + png);
   EXPECT_EQ(bad_kind.exit_status, 2);
-  EXPECT_NE(bad_kind.err.find("--probe state: not an error the probe logs"), std::string::npos) << bad_kind.err;
+  EXPECT_NE(bad_kind.err.find("--probe state: not a measure the probe gives"), std::string::npos) << bad_kind.err;
   const auto no_pixels = run_skipframe("plot " + dir + " --probe pixel_error --out " + png);
   EXPECT_EQ(no_pixels.exit_status, 2);
   EXPECT_NE(no_pixels.err.find("pixel_error"), std::string::npos) << no_pixels.err;
@@ -189,6 +242,7 @@ TEST(ProbeCommand, SacIdmRunGivesEveryCandidate) {
   for (const char* name : {"recorded", "idm", "average", "best", "hold", "random"}) {
     EXPECT_NE(table.out.find(name), std::string::npos) << name;
   }
+  EXPECT_NE(table.out.find("from policy"), std::string::npos) << table.out;
 }
 
 TEST(ProbeCommand, SacRunNeedsItsSkippedFramesStored) {

@@ -223,6 +223,81 @@ TEST(PseudoActionProbe, LeavingOutTheBestSearchChangesNoOtherCandidate) {
   EXPECT_TRUE(probe_json(without)["candidates"]["best"].is_null());
 }
 
+// An agent whose policy holds one action everywhere; it keeps every observation it is asked about.
+class ConstantPolicyAgent : public testing::NullAgent {
+ public:
+  explicit ConstantPolicyAgent(double action) : action_(action) {}
+  std::vector<double> act(const Observation& observation, ActMode mode) override {
+    asked.push_back(observation.states);
+    modes.push_back(mode);
+    return {action_};
+  }
+  std::vector<std::vector<float>> asked;
+  std::vector<ActMode> modes;
+
+ private:
+  double action_;
+};
+
+// Every window holds 0.5, the policy says 0.25: each one-action candidate but random lies 0.25
+// from the policy, on D2 and on D1; the policy is asked its mean action at each sample's start
+// observation, once a sample and view; and nothing else moves when the distance is not asked for.
+TEST(PseudoActionProbe, PolicyDistanceIsTheCandidatesDistanceFromThePolicysMeanAction) {
+  auto env = make_env("cartpole-swingup", EnvOptions{});
+  const int k = 4;
+  ReplayStore store(probe_store_options(env->spec(), k));
+  fill(store, *env, k, 1, [] { return std::vector<double>{0.5}; });
+  ConstantPolicyAgent agent(0.25);
+  ProbeOptions options;
+  options.samples = 40;
+  options.seed = 6;
+  const ProbeResult result = probe_pseudo_actions(store, *env, agent, options);
+  for (const char* name : {"recorded", "hold", "average"}) {  // the recorded sequence holds 0.5 here too
+    ASSERT_TRUE(result.candidates.at(name).policy_distance.has_value()) << name;
+    EXPECT_NEAR(*result.candidates.at(name).policy_distance, 0.25, 1e-7) << name;  // the average rounds
+  }
+  ASSERT_TRUE(result.d1_candidates.at("recorded").policy_distance.has_value());
+  EXPECT_EQ(*result.d1_candidates.at("recorded").policy_distance, 0.25);
+  // best starts from the average and moves only where it gains; random lies anywhere in [-1, 1].
+  EXPECT_GE(*result.candidates.at("best").policy_distance, 0.0);
+  const double random = *result.candidates.at("random").policy_distance;
+  EXPECT_GT(random, 0.0);
+  EXPECT_LE(random, 1.25);
+  // Asked once a sample in each view, for its mean action, with a whole observation.
+  ASSERT_EQ(agent.asked.size(), 2u * options.samples);
+  for (const ActMode mode : agent.modes) EXPECT_EQ(mode, ActMode::Mean);
+  for (const auto& observation : agent.asked) EXPECT_EQ(observation.size(), static_cast<std::size_t>(env->spec().state_dim));
+  EXPECT_EQ(probe_json(result)["candidates"]["hold"]["policy_distance"].get<double>(),
+            *result.candidates.at("hold").policy_distance);
+
+  options.include_policy_distance = false;
+  ConstantPolicyAgent unasked(0.25);
+  const ProbeResult without = probe_pseudo_actions(store, *env, unasked, options);
+  EXPECT_TRUE(unasked.asked.empty());
+  for (const auto& [name, error] : without.candidates) {
+    EXPECT_FALSE(error.policy_distance.has_value()) << name;
+    EXPECT_EQ(error.state_error, result.candidates.at(name).state_error) << name;
+  }
+  EXPECT_TRUE(probe_json(without)["candidates"]["hold"]["policy_distance"].is_null());
+}
+
+// Where the window switches action, the recorded sequence is no one action: no policy distance.
+TEST(PseudoActionProbe, RecordedSwitchingSequenceHasNoPolicyDistance) {
+  auto env = make_env("cartpole-swingup", EnvOptions{});
+  const int k = 8;
+  ReplayStore store(probe_store_options(env->spec(), k));
+  fill_uniform(store, *env, k, 1, 21);
+  ConstantPolicyAgent agent(0.0);
+  ProbeOptions options;
+  options.samples = 30;
+  const ProbeResult result = probe_pseudo_actions(store, *env, agent, options);
+  EXPECT_FALSE(result.candidates.at("recorded").policy_distance.has_value());
+  EXPECT_TRUE(probe_json(result)["candidates"]["recorded"]["policy_distance"].is_null());
+  // hold is a_t, drawn uniformly in [-1, 1]: a policy of 0 lies |a_t| from it, 0.5 on average.
+  EXPECT_GT(*result.candidates.at("hold").policy_distance, 0.2);
+  EXPECT_LT(*result.candidates.at("hold").policy_distance, 0.8);
+}
+
 // One probed sample leaves every coordinate's spread over the samples at zero, so the samples
 // scale falls to its floor and any miss counts millions of scales; the d2 scale is each
 // coordinate's spread over every transition drawn from, and recorded stays exact under either.
