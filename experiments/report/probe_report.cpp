@@ -104,8 +104,8 @@ std::string group_probe_scale(const CurveGroup& group, const std::vector<std::st
       scale = seed_scale;
       first_source = seed.source;
     } else if (seed_scale != scale) {
-      usage_error("the runs of {} {} logged their probes with different scales: {} with run.probe_scale = {}, {} "
-                  "with {}; report them apart",
+      usage_error("the runs of {} {} were probed in different scales: {} in the {} scale, {} in the {} scale; report "
+                  "them apart",
                   group.task, group.label, first_source, scale, seed.source, seed_scale);
     }
   }
@@ -224,39 +224,49 @@ std::string kind_word(const std::string& kind) { return kind.substr(0, kind.find
 
 }  // namespace
 
-std::string probe_report_table(const std::vector<CurveGroup>& runs, std::vector<std::int64_t> steps, bool markdown,
+std::string probe_report_table(const std::vector<CurveGroup>& all_runs, std::vector<std::int64_t> steps, bool markdown,
                                std::vector<std::string> kinds, const std::string& probe_file) {
   for (const std::string& kind : kinds) check_probe_error_kind(kind, "--probe-error");
   const bool from_files = !probe_file.empty();
   if (from_files) check_probe_file_name(probe_file, "--probe-file");
-  // Each seed's probes and scale, from train.csv and config.toml or from its probe file.
-  std::vector<std::vector<ProbeRows>> probes(runs.size());
-  std::vector<std::vector<std::string>> seed_scales(runs.size());
+  // Each seed's probes and scale, from train.csv and config.toml or from its probe file; from files,
+  // a group none of whose seeds has one is left out of the tables (named on stderr).
+  std::vector<CurveGroup> runs;
+  std::vector<std::vector<ProbeRows>> probes;
+  std::vector<std::vector<std::string>> seed_scales;
   std::set<std::int64_t> file_steps;
-  for (std::size_t g = 0; g < runs.size(); ++g) {
+  for (const CurveGroup& group : all_runs) {
     std::vector<std::int64_t> unprobed;
-    for (const SeedCurve& seed : runs[g].seeds) {
+    std::vector<ProbeRows> group_probes;
+    std::vector<std::string> group_scales;
+    for (const SeedCurve& seed : group.seeds) {
       if (!from_files) {
-        probes[g].push_back(read_probe_rows(seed.source));
-        seed_scales[g].push_back(logged_probe_scale(seed.source));
+        group_probes.push_back(read_probe_rows(seed.source));
+        group_scales.push_back(logged_probe_scale(seed.source));
         continue;
       }
       const std::filesystem::path file = std::filesystem::path(seed.source) / probe_file;
-      if (runs[g].reference || !std::filesystem::is_regular_file(file)) {
-        if (!runs[g].reference) unprobed.push_back(seed.seed);
-        probes[g].emplace_back();
-        seed_scales[g].emplace_back();
+      if (!std::filesystem::is_regular_file(file)) {
+        unprobed.push_back(seed.seed);
+        group_probes.emplace_back();
+        group_scales.emplace_back();
         continue;
       }
       const ProbeTransfer header = read_probe_transfer(file);
-      check_probe_file_names_its_run(header, file, runs[g], seed);
-      probes[g].push_back(read_probe_file_rows(file));
-      seed_scales[g].push_back(header.scale);
+      check_probe_file_names_its_run(header, file, group, seed);
+      group_probes.push_back(read_probe_file_rows(file));
+      group_scales.push_back(header.scale);
       file_steps.insert(header.env_steps);
     }
     if (!unprobed.empty()) {
-      spdlog::warn("{} on {}: {} no {}, left out", runs[g].label, runs[g].task, seeds_have(unprobed), probe_file);
+      const bool none = unprobed.size() == group.seeds.size();
+      spdlog::warn("{} on {}: {} no {}, left out{}", group.label, group.task, seeds_have(unprobed), probe_file,
+                   none ? " of the tables" : "");
+      if (none) continue;
     }
+    runs.push_back(group);
+    probes.push_back(std::move(group_probes));
+    seed_scales.push_back(std::move(group_scales));
   }
   if (from_files && file_steps.empty()) {
     usage_error("--probe-file {}: no run here has it; `skipframe probe --run DIR --samples 1024 --json > DIR/{}` makes "

@@ -4,36 +4,20 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <spdlog/sinks/ostream_sink.h>
-#include <spdlog/spdlog.h>
 
 #include <fstream>
-#include <sstream>
 
 #include "tests/report_test_support.h"
-#include "tests/run_directory_writer.h"
 
 namespace skipframe {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::FakeRun;
-using testing::write_fake_run;
+using testing::CapturedWarnings;
+using testing::write_run;
 
 fs::path fresh_dir(const std::string& name) { return testing::fresh_directory("skipframe_transfer_" + name); }
 
-// A finished state run of `method` on cartpole-swingup, seed `seed`.
-fs::path write_run(const fs::path& sweep, const std::string& method, std::int64_t seed) {
-  FakeRun run;
-  run.method = method;
-  run.obs = "states";
-  run.seed = seed;
-  run.evaluations = {{0, 10.0}, {1000, 20.0}};
-  run.finished_env_steps = 1000;
-  const fs::path dir = sweep / fmt::format("cartpole-swingup__{}__s{}", method, seed);
-  write_fake_run(dir, run);
-  return dir;
-}
 
 // The probe file's transfer of one label; held_state "null" for none measured.
 void write_probe(const fs::path& file, double d1_state, const std::string& held_state, double d2_state,
@@ -47,21 +31,6 @@ void write_probe(const fs::path& file, double d1_state, const std::string& held_
 }
 
 std::vector<CurveGroup> runs_in(const fs::path& dir) { return group_runs(load_runs({dir})); }
-
-// What spdlog warns while it lives.
-class CapturedWarnings {
- public:
-  CapturedWarnings() : previous_(spdlog::default_logger()) {
-    spdlog::set_default_logger(
-        std::make_shared<spdlog::logger>("captured", std::make_shared<spdlog::sinks::ostream_sink_mt>(stream_)));
-  }
-  ~CapturedWarnings() { spdlog::set_default_logger(previous_); }
-  std::string text() const { return stream_.str(); }
-
- private:
-  std::ostringstream stream_;
-  std::shared_ptr<spdlog::logger> previous_;
-};
 
 TEST(TransferReport, MeansOverSeedsRatiosPerSeedAndTheSwitchingShare) {
   const fs::path dir = fresh_dir("means");
