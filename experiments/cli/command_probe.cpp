@@ -118,6 +118,8 @@ ProbeOptions as_of_options(ProbeOptions options, const TrainerSettings& settings
   options.include_best = options.include_best && settings.probe_best;
   // The IDM is the checkpoint's: the one the trainer asked only when the checkpoint is that step's.
   options.include_trained_labels = at == checkpoint_steps;
+  // And so is the policy: its distance from that step's labels would be today's policy's.
+  options.include_policy_distance = options.include_policy_distance && at == checkpoint_steps;
   return options;
 }
 

@@ -63,7 +63,7 @@ void run_report(const ReportArgs& args) {
     return;
   }
   if (args.probe_file_given) {
-    // Without --at, the files' env steps.
+    // A file is one checkpoint's probe: its rows are at the files' env steps.
     fmt::print("{}", probe_report_table(runs, steps, args.markdown, args.probe_errors, args.probe_file));
     return;
   }
@@ -114,8 +114,9 @@ void add_report_command(CLI::App& app) {
   command
       ->add_option("--probe-file", args->probe_file,
                    "With --probe: read each run's probe from this file in its directory (`skipframe probe --run DIR "
-                   "--json > DIR/FILE`) instead of train.csv; without --at, at the files' env steps")
-      ->needs(command->get_option("--probe"));
+                   "--json > DIR/FILE`) instead of train.csv, at the files' env steps")
+      ->needs(command->get_option("--probe"))
+      ->excludes(at);
   command->add_flag("--improvement", args->improvement,
                     "Print, for every pair of methods, how often a run of one beats a run of the other at those "
                     "steps (probability of improvement, 95% stratified bootstrap interval) instead");

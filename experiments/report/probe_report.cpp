@@ -43,8 +43,13 @@ ProbeRows read_probe_rows(const std::filesystem::path& run_directory) {
   return rows;
 }
 
-ProbeRows read_probe_file_rows(const std::filesystem::path& file) {
+ProbeFile read_probe_file(const std::filesystem::path& file) {
   const nlohmann::json json = read_json_object_file(file);
+  if (json.contains("evaluations")) {
+    usage_error("{}: it holds the probes of {} evaluations (`skipframe probe --every-evaluation`); allowed: a file of "
+                "one checkpoint, `skipframe probe --run DIR --json`",
+                file.string(), json["evaluations"].is_array() ? std::to_string(json["evaluations"].size()) : "its");
+  }
   const auto view = [&](const char* key) -> const nlohmann::json& {
     if (!json.contains(key) || !(json[key].is_object() || json[key].is_null())) {
       usage_error("{}: {} = {}; allowed: an object (a file of one checkpoint, `skipframe probe --run DIR --json`, "
@@ -55,12 +60,9 @@ ProbeRows read_probe_file_rows(const std::filesystem::path& file) {
   };
   const nlohmann::json& candidates = view("candidates");
   const nlohmann::json& d1 = json.contains("d1") ? view("d1") : nlohmann::json();
-  if (!json.contains("env_steps") || !json["env_steps"].is_number_integer()) {
-    usage_error("{}: env_steps = {}; allowed: an integer", file.string(),
-                json.contains("env_steps") ? json["env_steps"].dump() : "(missing)");
-  }
-  ProbeRows rows;
-  std::map<std::string, double>& values = rows[json["env_steps"].get<std::int64_t>()];
+  ProbeFile probe;
+  probe.header = read_probe_header(json, file);
+  std::map<std::string, double>& values = probe.rows[probe.header.env_steps];
   for (const auto& [prefix, entries] : {std::pair<std::string, const nlohmann::json*>{"probe_", &candidates},
                                         std::pair<std::string, const nlohmann::json*>{"probe_d1_", &d1}}) {
     if (entries->is_null()) continue;
@@ -77,7 +79,7 @@ ProbeRows read_probe_file_rows(const std::filesystem::path& file) {
       }
     }
   }
-  return rows;
+  return probe;
 }
 
 namespace {
@@ -252,11 +254,11 @@ std::string probe_report_table(const std::vector<CurveGroup>& all_runs, std::vec
         group_scales.emplace_back();
         continue;
       }
-      const ProbeTransfer header = read_probe_transfer(file);
-      check_probe_file_names_its_run(header, file, group, seed);
-      group_probes.push_back(read_probe_file_rows(file));
-      group_scales.push_back(header.scale);
-      file_steps.insert(header.env_steps);
+      ProbeFile probe = read_probe_file(file);
+      check_probe_file_names_its_run(probe.header, file, group, seed);
+      group_probes.push_back(std::move(probe.rows));
+      group_scales.push_back(probe.header.scale);
+      file_steps.insert(probe.header.env_steps);
     }
     if (!unprobed.empty()) {
       const bool none = unprobed.size() == group.seeds.size();
@@ -273,7 +275,7 @@ std::string probe_report_table(const std::vector<CurveGroup>& all_runs, std::vec
                 "one from a run's checkpoint",
                 probe_file, probe_file);
   }
-  if (from_files && steps.empty()) steps.assign(file_steps.begin(), file_steps.end());
+  if (from_files) steps.assign(file_steps.begin(), file_steps.end());
   // Which errors some run measured, and whether any logged the d1 view, in one pass over the probes.
   std::set<std::string> logged_kinds;
   bool any_d1 = false;
@@ -299,9 +301,14 @@ std::string probe_report_table(const std::vector<CurveGroup>& all_runs, std::vec
       usage_error("--probe-error policy_distance: the trainer logs no policy distance; it is in the files of `skipframe "
                   "probe --run DIR --json > DIR/FILE`, read with --probe-file FILE");
     }
-    usage_error("--probe-error {}: none of the {} run groups {} it (runs trained before the probe measured it, "
+    if (from_files) {
+      usage_error("--probe-error {}: no run group's {} has it (files written before the probe measured it, or a "
+                  "state run's pixel error)",
+                  kind, probe_file);
+    }
+    usage_error("--probe-error {}: none of the {} run groups logged it (runs trained before the probe measured it, "
                 "or a state run's pixel error)",
-                kind, runs.size(), from_files ? "has in " + probe_file : std::string("logged"));
+                kind, runs.size());
   }
   // By default the state error, and the pixel error when some pixel run rendered.
   if (kinds.empty()) {
@@ -356,18 +363,26 @@ std::string probe_report_table(const std::vector<CurveGroup>& all_runs, std::vec
                 scale_setting + set_to + "d2)"
           : "each coordinate scaled by the spread of the recorded end states over the probed samples (" +
                 scale_setting + set_to + "samples)";
-  return text +
-         "\nPseudo-action probe (docs/probe.md): the error reached by replaying skipped-frame transitions with each "
-         "candidate action (" + fmt::format("{}", fmt::join(kinds, ", ")) + "; state, position and velocity errors "
-         "normalised, " + scale_note + "; the reward error |replayed reward sum - recorded sum|" +
-         (std::find(kinds.begin(), kinds.end(), "policy_distance") != kinds.end()
-              ? "; the policy distance: the candidate's action against the policy's mean action at the transition's "
-                "start, root mean square over action dimensions, - for the recorded sequence where it switches action"
-              : "") +
-         "); mean ± population std over seeds (seeds counted), each seed's " +
+  const bool policy = std::find(kinds.begin(), kinds.end(), "policy_distance") != kinds.end();
+  const bool errors = !policy || kinds.size() > 1;
+  std::string measures;
+  if (errors) {
+    measures = "the error reached by replaying skipped-frame transitions with each candidate action (state, position "
+               "and velocity errors normalised, " + scale_note + "; the reward error |replayed reward sum - recorded "
+               "sum|; recorded's errors are the zero check)";
+  }
+  if (policy) {
+    measures += std::string(errors ? "; " : "") +
+                "the policy distance: each candidate's action against the policy's mean action at the transition's "
+                "start, root mean square over action dimensions (recorded has none where it switches action)";
+  }
+  return text + "\nPseudo-action probe (docs/probe.md), " + fmt::format("{}", fmt::join(kinds, ", ")) + ": " +
+         measures + "; mean ± population std over seeds (seeds counted), each seed's " +
          (from_files ? "probe in its " + probe_file : std::string("last probe at or before the step")) +
-         ". recorded is the zero-error check; - where not measured (idm: agents without an IDM" +
-         (d1_table ? "; the D1 table: runs trained before the d1 view" : "") + ").\n";
+         ". - where not measured (idm: agents without an IDM; best: probed without its search" +
+         (d1_table ? from_files ? "; the D1 table: files without the d1 view" : "; the D1 table: runs trained before the d1 view"
+                   : "") +
+         ").\n";
 }
 
 std::vector<CurveGroup> probe_curves(const std::vector<CurveGroup>& runs, const std::string& kind) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "experiments/report/run_results.h"
+#include "experiments/report/transfer_report.h"
 
 namespace skipframe {
 
@@ -30,17 +31,23 @@ ProbeRows read_probe_rows(const std::filesystem::path& run_directory);
 // but pixel_error: the d1 view renders nothing).
 // With `probe_file` (a file name, no folder) the probes are read from that file in each run
 // directory (`skipframe probe --run DIR --json > DIR/FILE`, one checkpoint each) instead of
-// train.csv, and its scale from the file; empty `steps` then means the files' env steps. Seeds
-// without the file are named on stderr, a line per group. UsageError for a name with a folder in
-// it, when no run has the file, and for a file that is not one checkpoint's probe or names another
-// run (read_probe_transfer, check_probe_file_names_its_run).
+// train.csv, its scale from the file, and the rows are the files' env steps (`steps` is not
+// used: a file is one checkpoint's probe, not a probe at every later step). Seeds without the
+// file are named on stderr, a line per group, and a group with none is left out. UsageError for a
+// name with a folder in it, when no run has the file, and for a file that is not one checkpoint's
+// probe or names another run (read_probe_file, check_probe_file_names_its_run).
 std::string probe_report_table(const std::vector<CurveGroup>& runs, std::vector<std::int64_t> steps, bool markdown,
                                std::vector<std::string> kinds = {}, const std::string& probe_file = "");
 
-// A probe file's candidates as ProbeRows: its env step -> probe_<candidate>_<kind> and
-// probe_d1_<candidate>_<kind> (null: NaN). UsageError naming the file, key and value for a file
-// without candidates (an --every-evaluation file) or a value that is not a number or null.
-ProbeRows read_probe_file_rows(const std::filesystem::path& file);
+// A probe file of one checkpoint: its header (read_probe_header) and its candidates as ProbeRows,
+// its env step -> probe_<candidate>_<kind> and probe_d1_<candidate>_<kind> (null: NaN).
+struct ProbeFile {
+  ProbeTransfer header;
+  ProbeRows rows;
+};
+// UsageError naming the file, key and value for an --every-evaluation file (many checkpoints'
+// steps), a file without candidates or header, or a value that is not a number or null.
+ProbeFile read_probe_file(const std::filesystem::path& file);
 
 // The measures the probe gives per candidate (train.csv's probe_<candidate>_<kind>): state_error,
 // position_error, velocity_error, reward_error, pixel_error; and policy_distance, in probe files

@@ -167,14 +167,7 @@ void check_probe_file_name(const std::string& file_name, const std::string& opti
   }
 }
 
-ProbeTransfer read_probe_transfer(const std::filesystem::path& file) {
-  nlohmann::json json = read_json_object_file(file);
-  if (!json.contains("transfer")) {
-    usage_error(
-        "{}: it has no transfer; allowed: a file of one checkpoint, `skipframe probe --run DIR --json` "
-        "(without --every-evaluation)",
-        file.string());
-  }
+ProbeTransfer read_probe_header(const nlohmann::json& json, const std::filesystem::path& file) {
   ProbeTransfer result;
   result.scale = read_header_field<std::string>(json, file, "scale", &nlohmann::json::is_string, "samples or d2");
   result.samples =
@@ -184,6 +177,18 @@ ProbeTransfer read_probe_transfer(const std::filesystem::path& file) {
   if (json.contains("task") && json["task"].is_string()) result.task = json["task"].get<std::string>();
   if (json.contains("method") && json["method"].is_string()) result.method = json["method"].get<std::string>();
   if (json.contains("seed") && json["seed"].is_number_integer()) result.seed = json["seed"].get<long long>();
+  return result;
+}
+
+ProbeTransfer read_probe_transfer(const std::filesystem::path& file) {
+  nlohmann::json json = read_json_object_file(file);
+  if (!json.contains("transfer")) {
+    usage_error(
+        "{}: it has no transfer; allowed: a file of one checkpoint, `skipframe probe --run DIR --json` "
+        "(without --every-evaluation)",
+        file.string());
+  }
+  ProbeTransfer result = read_probe_header(json, file);
   const nlohmann::json& transfer = json["transfer"];
   if (transfer.is_null()) return result;
   if (!transfer.is_object())

@@ -39,6 +39,10 @@ struct ProbeTransfer {
 // an IDM, or `probe --no-best`) gives no labels.
 ProbeTransfer read_probe_transfer(const std::filesystem::path& file);
 
+// The header alone of a probe file's JSON (`scale`, `samples`, `env_steps`, and `task`, `method`,
+// `seed` where it says them), no labels; UsageError as read_probe_transfer for a missing field.
+ProbeTransfer read_probe_header(const nlohmann::json& json, const std::filesystem::path& file);
+
 // "seed 3 has" or "seeds 1, 2 have", for the messages about probe files.
 std::string seeds_have(const std::vector<std::int64_t>& seeds);
 

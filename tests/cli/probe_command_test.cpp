@@ -14,6 +14,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "program_runner.h"
 #include "tests/checkpoint_relisting.h"
@@ -173,6 +175,8 @@ TEST(ProbeCommand, SacIdmRunGivesEveryCandidate) {
   EXPECT_EQ(copied.exit_status, 2);
   EXPECT_NE(copied.err.find("seed = 5, but it lies in a run of seed 2"), std::string::npos) << copied.err;
   EXPECT_EQ(run_skipframe("report " + dir + " --probe-file probe-64.json").exit_status, 2) << "needs --probe";
+  // One checkpoint a file: its own env step, no other.
+  EXPECT_EQ(run_skipframe("report " + dir + " --probe --probe-file probe-64.json --at 600").exit_status, 2);
 
   // report --probe: the trainer's probe at its final evaluation (env step 600), one seed; a step
   // the run has not reached has no value.
@@ -232,6 +236,9 @@ TEST(ProbeCommand, SacIdmRunGivesEveryCandidate) {
   const auto bad_kind = run_skipframe("plot " + dir + " --probe state --out " + png);
   EXPECT_EQ(bad_kind.exit_status, 2);
   EXPECT_NE(bad_kind.err.find("--probe state: not a measure the probe gives"), std::string::npos) << bad_kind.err;
+  const auto no_policy = run_skipframe("plot " + dir + " --probe policy_distance --out " + png);
+  EXPECT_EQ(no_policy.exit_status, 2);
+  EXPECT_NE(no_policy.err.find("the trainer logs no policy distance"), std::string::npos) << no_policy.err;
   const auto no_pixels = run_skipframe("plot " + dir + " --probe pixel_error --out " + png);
   EXPECT_EQ(no_pixels.exit_status, 2);
   EXPECT_NE(no_pixels.err.find("pixel_error"), std::string::npos) << no_pixels.err;
@@ -243,6 +250,19 @@ TEST(ProbeCommand, SacIdmRunGivesEveryCandidate) {
     EXPECT_NE(table.out.find(name), std::string::npos) << name;
   }
   EXPECT_NE(table.out.find("from policy"), std::string::npos) << table.out;
+  // The recorded sequence switches action: no policy distance in its row ("-" after pixel_error's).
+  std::istringstream lines(table.out);
+  bool recorded_row = false;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("recorded ", 0) != 0) continue;
+    recorded_row = true;
+    std::istringstream words(line);
+    std::vector<std::string> cells;
+    for (std::string word; words >> word && cells.size() < 5;) cells.push_back(word);
+    ASSERT_EQ(cells.size(), 5u) << line;
+    EXPECT_EQ(cells[4], "-") << line;  // candidate, state_error, median, pixel_error, from policy
+  }
+  EXPECT_TRUE(recorded_row) << table.out;
 }
 
 TEST(ProbeCommand, SacRunNeedsItsSkippedFramesStored) {
@@ -294,12 +314,16 @@ TEST(ProbeCommand, AsOfEnvStepReproducesTheTrainersProbeRow) {
   }
   EXPECT_TRUE(logged.contains("idm"));
   EXPECT_TRUE(report["candidates"]["idm"].is_null());  // the checkpoint's IDM is the one of step 600
+  // And its policy too: no policy distance at an earlier step, one at the checkpoint's.
+  EXPECT_TRUE(report["candidates"]["hold"]["policy_distance"].is_null()) << report["candidates"]["hold"].dump();
+  EXPECT_TRUE(report["d1"]["recorded"]["policy_distance"].is_null());
 
   const auto last = run_skipframe("probe --run " + dir + " --as-of-env-step 600 --json");
   ASSERT_EQ(last.exit_status, 0) << last.err;
   const auto final_report = nlohmann::json::parse(last.out);
   const double idm = final_report["logged_state_error"]["idm"].get<double>();
   EXPECT_NEAR(final_report["candidates"]["idm"]["state_error"].get<double>(), idm, 1e-9 * idm);
+  EXPECT_TRUE(final_report["candidates"]["hold"]["policy_distance"].is_number());
 
   // The plain table sets the logged value beside the replayed one.
   const auto table = run_skipframe("probe --run " + dir + " --as-of-env-step 304");

@@ -69,11 +69,29 @@ TEST(ProbeFileReport, MeansOverTheSeedsFilesAtTheirEnvStep) {
   EXPECT_EQ(cell(headers[1], rows[1], "recorded (policy)"), "0.5 ± 0 (2/3)") << text;
   EXPECT_NE(text.find("each seed's probe in its probe.json"), std::string::npos) << text;
   EXPECT_NE(text.find("probe --scale samples"), std::string::npos) << text;
-  // --at picks steps as for train.csv's probes: a file at 1k is each seed's probe at 2k as well.
-  const auto later = testing::markdown_rows(
+  EXPECT_NE(text.find("the policy distance: each candidate's action against the policy's mean action"),
+            std::string::npos)
+      << text;
+  // A file is one checkpoint's probe: its rows are at the files' env steps, whatever steps are asked.
+  const auto asked = testing::markdown_rows(
       probe_report_table(runs_in(dir), {2000}, true, {"policy_distance"}, "probe.json"), "cartpole-swingup");
-  ASSERT_EQ(later.size(), 2u);
-  EXPECT_EQ(later[0].at(2), "2k");
+  ASSERT_EQ(asked.size(), 2u);
+  EXPECT_EQ(asked[0].at(2), "1k");
+}
+
+TEST(ProbeFileReport, FilesWithoutTheD1ViewOrTheTransferAreRead) {
+  // A file from before the d1 view and the transfer (`probe --no-best` still writes a null transfer).
+  const fs::path dir = fresh_dir("older");
+  std::ofstream(write_run(dir, "sac_avg", 1) / "probe.json")
+      << R"({"samples": 64, "scale": "d2", "env_steps": 1000, "candidates": {"hold": {"state_error": 0.25}}})";
+  const std::string text = probe_report_table(runs_in(dir), {}, true, {}, "probe.json");
+  const auto rows = testing::markdown_rows(text, "cartpole-swingup");
+  ASSERT_EQ(rows.size(), 1u) << text;  // no d1 table
+  const auto headers = testing::markdown_rows(text, "task");
+  ASSERT_EQ(headers.size(), 1u) << text;
+  EXPECT_EQ(cell(headers[0], rows[0], "hold"), "0.25 ± 0 (1)") << text;
+  EXPECT_EQ(cell(headers[0], rows[0], "average"), "-") << text;
+  EXPECT_NE(text.find("probe --scale d2"), std::string::npos) << text;
 }
 
 TEST(ProbeFileReport, RefusesWhatCannotBeReadNamingIt) {
@@ -90,12 +108,21 @@ TEST(ProbeFileReport, RefusesWhatCannotBeReadNamingIt) {
                 .find("it is in the files of `skipframe probe --run DIR --json > DIR/FILE`, read with --probe-file"),
             std::string::npos);
 
-  // An --every-evaluation file holds no one checkpoint's candidates.
+  // An --every-evaluation file holds many evaluations' probes, not one checkpoint's.
   const fs::path every = fresh_dir("every");
   std::ofstream(write_run(every, "sac_oracle", 1) / "probe.json")
-      << R"({"scale": "samples", "samples": 64, "env_steps": 1000, "transfer": null, "evaluations": []})";
-  const std::string no_candidates =
+      << R"({"run": "r", "task": "cartpole-swingup", "method": "sac_oracle", "obs": "states", "seed": 1,
+      "scale": "samples", "logged_scale": "samples", "evaluations": [{}, {}]})";
+  const std::string many =
       testing::usage_error_message([&] { probe_report_table(runs_in(every), {}, false, {}, "probe.json"); });
+  EXPECT_NE(many.find("probe.json: it holds the probes of 2 evaluations (`skipframe probe --every-evaluation`)"),
+            std::string::npos)
+      << many;
+  // And a file without candidates is not a probe file.
+  const fs::path empty = fresh_dir("empty");
+  std::ofstream(write_run(empty, "sac_oracle", 1) / "probe.json") << R"({"scale": "samples", "env_steps": 1000})";
+  const std::string no_candidates =
+      testing::usage_error_message([&] { probe_report_table(runs_in(empty), {}, false, {}, "probe.json"); });
   EXPECT_NE(no_candidates.find("probe.json: candidates = (missing); allowed: an object"), std::string::npos)
       << no_candidates;
 

@@ -258,11 +258,10 @@ TEST(PseudoActionProbe, PolicyDistanceIsTheCandidatesDistanceFromThePolicysMeanA
   }
   ASSERT_TRUE(result.d1_candidates.at("recorded").policy_distance.has_value());
   EXPECT_EQ(*result.d1_candidates.at("recorded").policy_distance, 0.25);
-  // best starts from the average and moves only where it gains; random lies anywhere in [-1, 1].
-  EXPECT_GE(*result.candidates.at("best").policy_distance, 0.0);
-  const double random = *result.candidates.at("random").policy_distance;
-  EXPECT_GT(random, 0.0);
-  EXPECT_LE(random, 1.25);
+  // best starts from the average, already exact here, and keeps only what gains on it.
+  ASSERT_TRUE(result.candidates.at("best").policy_distance.has_value());
+  EXPECT_NEAR(*result.candidates.at("best").policy_distance, 0.25, 1e-6);
+  ASSERT_TRUE(result.candidates.at("random").policy_distance.has_value());
   // Asked once a sample in each view, for its mean action, with a whole observation.
   ASSERT_EQ(agent.asked.size(), 2u * options.samples);
   for (const ActMode mode : agent.modes) EXPECT_EQ(mode, ActMode::Mean);
@@ -274,11 +273,56 @@ TEST(PseudoActionProbe, PolicyDistanceIsTheCandidatesDistanceFromThePolicysMeanA
   ConstantPolicyAgent unasked(0.25);
   const ProbeResult without = probe_pseudo_actions(store, *env, unasked, options);
   EXPECT_TRUE(unasked.asked.empty());
-  for (const auto& [name, error] : without.candidates) {
-    EXPECT_FALSE(error.policy_distance.has_value()) << name;
-    EXPECT_EQ(error.state_error, result.candidates.at(name).state_error) << name;
+  // Every other number the same, in both views: the policy draws nothing from the probe's generator.
+  nlohmann::json with_json = probe_json(result), without_json = probe_json(without);
+  for (const char* view : {"candidates", "d1"}) {
+    for (auto& [name, entry] : with_json[view].items()) {
+      if (entry.is_null()) continue;
+      EXPECT_TRUE(without_json[view][name]["policy_distance"].is_null()) << view << " " << name;
+      entry.erase("policy_distance");
+      without_json[view][name].erase("policy_distance");
+    }
   }
-  EXPECT_TRUE(probe_json(without)["candidates"]["hold"]["policy_distance"].is_null());
+  EXPECT_EQ(with_json, without_json);
+}
+
+// A policy that is a function of the observation, which also chose the actions recorded: on D1 the
+// recorded action is then the policy's own at the window's start, so its distance is 0 to float32
+// rounding; it would not be if the probe asked about another observation (the end's, a neighbour).
+class ObservationPolicyAgent : public testing::NullAgent {
+ public:
+  static double policy(const std::vector<float>& observation) {
+    // Cart position and velocity, which the cart's own pushes keep changing: never saturated.
+    return 0.9 * std::sin(200.0 * observation[0] + 50.0 * observation[3]);
+  }
+  std::vector<double> act(const Observation& observation, ActMode) override { return {policy(observation.states)}; }
+};
+
+TEST(PseudoActionProbe, PolicyDistanceAsksThePolicyAtEachSamplesOwnStart) {
+  auto env = make_env("cartpole-swingup", EnvOptions{});
+  const int k = 4;
+  ReplayStore store(probe_store_options(env->spec(), k));
+  ActionRepeat repeat(*env, k);
+  TimeStep frame = repeat.reset(9);
+  store.begin_episode(frame);
+  AgentStep step;
+  do {
+    // The store keeps observations and actions as float32: the policy sees what the probe will.
+    const std::vector<float> observation(frame.state.begin(), frame.state.end());
+    step = repeat.step({static_cast<double>(static_cast<float>(ObservationPolicyAgent::policy(observation)))});
+    store.add_agent_step(step);
+    frame = step.final_frame();
+  } while (!step.last);
+  ObservationPolicyAgent agent;
+  ProbeOptions options;
+  options.samples = 64;
+  options.include_best = false;
+  const ProbeResult result = probe_pseudo_actions(store, *env, agent, options);
+  ASSERT_TRUE(result.d1_candidates.at("recorded").policy_distance.has_value());
+  EXPECT_LT(*result.d1_candidates.at("recorded").policy_distance, 1e-7);
+  // On D2 the window's a_t was chosen at o_t, l steps before the sample's start o_u.
+  ASSERT_TRUE(result.candidates.at("hold").policy_distance.has_value());
+  EXPECT_GT(*result.candidates.at("hold").policy_distance, 1e-2);
 }
 
 // Where the window switches action, the recorded sequence is no one action: no policy distance.
@@ -292,6 +336,7 @@ TEST(PseudoActionProbe, RecordedSwitchingSequenceHasNoPolicyDistance) {
   options.samples = 30;
   const ProbeResult result = probe_pseudo_actions(store, *env, agent, options);
   EXPECT_FALSE(result.candidates.at("recorded").policy_distance.has_value());
+  ASSERT_TRUE(result.candidates.at("hold").policy_distance.has_value());
   EXPECT_TRUE(probe_json(result)["candidates"]["recorded"]["policy_distance"].is_null());
   // hold is a_t, drawn uniformly in [-1, 1]: a policy of 0 lies |a_t| from it, 0.5 on average.
   EXPECT_GT(*result.candidates.at("hold").policy_distance, 0.2);
