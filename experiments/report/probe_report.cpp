@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <iterator>
 #include <map>
 #include <set>
 
@@ -367,17 +368,20 @@ std::string probe_report_table(const std::vector<CurveGroup>& all_runs, std::vec
   const bool errors = !policy || kinds.size() > 1;
   std::string measures;
   if (errors) {
-    measures = "the error reached by replaying skipped-frame transitions with each candidate action (state, position "
+    std::vector<std::string> error_kinds;
+    std::copy_if(kinds.begin(), kinds.end(), std::back_inserter(error_kinds),
+                 [](const std::string& kind) { return kind != "policy_distance"; });
+    measures = fmt::format("{}", fmt::join(error_kinds, ", ")) +
+               ", the error reached by replaying skipped-frame transitions with each candidate action (state, position "
                "and velocity errors normalised, " + scale_note + "; the reward error |replayed reward sum - recorded "
                "sum|; recorded's errors are the zero check)";
   }
   if (policy) {
     measures += std::string(errors ? "; " : "") +
-                "the policy distance: each candidate's action against the policy's mean action at the transition's "
-                "start, root mean square over action dimensions (recorded has none where it switches action)";
+                "policy_distance, each candidate's action against the policy's mean action at the transition's start, "
+                "root mean square over action dimensions (recorded has none where it switches action)";
   }
-  return text + "\nPseudo-action probe (docs/probe.md), " + fmt::format("{}", fmt::join(kinds, ", ")) + ": " +
-         measures + "; mean ± population std over seeds (seeds counted), each seed's " +
+  return text + "\nPseudo-action probe (docs/probe.md): " + measures + "; mean ± population std over seeds (seeds counted), each seed's " +
          (from_files ? "probe in its " + probe_file : std::string("last probe at or before the step")) +
          ". - where not measured (idm: agents without an IDM; best: probed without its search" +
          (d1_table ? from_files ? "; the D1 table: files without the d1 view" : "; the D1 table: runs trained before the d1 view"

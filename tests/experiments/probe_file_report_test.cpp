@@ -69,7 +69,7 @@ TEST(ProbeFileReport, MeansOverTheSeedsFilesAtTheirEnvStep) {
   EXPECT_EQ(cell(headers[1], rows[1], "recorded (policy)"), "0.5 ± 0 (2/3)") << text;
   EXPECT_NE(text.find("each seed's probe in its probe.json"), std::string::npos) << text;
   EXPECT_NE(text.find("probe --scale samples"), std::string::npos) << text;
-  EXPECT_NE(text.find("the policy distance: each candidate's action against the policy's mean action"),
+  EXPECT_NE(text.find("policy_distance, each candidate's action against the policy's mean action"),
             std::string::npos)
       << text;
   // A file is one checkpoint's probe: its rows are at the files' env steps, whatever steps are asked.
