@@ -58,12 +58,7 @@ std::vector<RunResult> runs_of_preset(const std::vector<RunResult>& runs, const 
 
 void run_plot(const PlotArgs& args) {
   LearningCurvePlotOptions options;
-  if (!args.probe.empty()) check_probe_error_kind(args.probe, "--probe");
-  if (args.probe == "policy_distance") {
-    usage_error("--probe policy_distance: plot draws what train.csv logged, and the trainer logs no policy distance; "
-                "`skipframe report DIRS --probe --probe-file FILE --probe-error policy_distance` tabulates the probe "
-                "files' (docs/probe.md)");
-  }
+  if (!args.probe.empty()) check_logged_probe_kind(args.probe, "--probe");
   std::vector<RunResult> loaded = load_runs({args.paths.begin(), args.paths.end()});
   options.out = args.out;
   options.title = args.title;

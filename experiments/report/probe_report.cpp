@@ -166,6 +166,15 @@ void check_probe_error_kind(const std::string& kind, const std::string& option) 
               short_name ? fmt::format(" (did you mean '{}_error'?)", kind) : did_you_mean(kind, kinds));
 }
 
+void check_logged_probe_kind(const std::string& kind, const std::string& option) {
+  check_probe_error_kind(kind, option);
+  if (kind != "policy_distance") return;
+  usage_error("{} policy_distance: the trainer logs no policy distance, so train.csv has none; it is in the files of "
+              "`skipframe probe --run DIR --json > DIR/FILE`, read with --probe-file FILE (`skipframe report DIRS "
+              "--probe --probe-file FILE --probe-error policy_distance`)",
+              option);
+}
+
 namespace {
 
 // The rows of one view's table: `prefix` "" for D2's candidates, "d1_" for the d1 view's.
@@ -229,8 +238,14 @@ std::string kind_word(const std::string& kind) { return kind.substr(0, kind.find
 
 std::string probe_report_table(const std::vector<CurveGroup>& all_runs, std::vector<std::int64_t> steps, bool markdown,
                                std::vector<std::string> kinds, const std::string& probe_file) {
-  for (const std::string& kind : kinds) check_probe_error_kind(kind, "--probe-error");
   const bool from_files = !probe_file.empty();
+  for (const std::string& kind : kinds) {
+    if (from_files) {
+      check_probe_error_kind(kind, "--probe-error");
+    } else {
+      check_logged_probe_kind(kind, "--probe-error");
+    }
+  }
   if (from_files) check_probe_file_name(probe_file, "--probe-file");
   // Each seed's probes and scale, from train.csv and config.toml or from its probe file; from files,
   // a group none of whose seeds has one is left out of the tables (named on stderr).
@@ -298,10 +313,6 @@ std::string probe_report_table(const std::vector<CurveGroup>& all_runs, std::vec
   // A kind asked for that no run logged would be a table of dashes.
   for (const std::string& kind : kinds) {
     if (logged_kinds.count(kind) != 0) continue;
-    if (kind == "policy_distance" && !from_files) {
-      usage_error("--probe-error policy_distance: the trainer logs no policy distance; it is in the files of `skipframe "
-                  "probe --run DIR --json > DIR/FILE`, read with --probe-file FILE");
-    }
     if (from_files) {
       usage_error("--probe-error {}: no run group's {} has it (files written before the probe measured it, or a "
                   "state run's pixel error)",

@@ -57,6 +57,10 @@ const std::vector<std::string>& probe_error_kinds();
 // UsageError "OPTION KIND: not a measure the probe gives; allowed: ..." unless `kind` is one of them.
 void check_probe_error_kind(const std::string& kind, const std::string& option);
 
+// check_probe_error_kind, for what reads train.csv's probes: UsageError for policy_distance too,
+// which the trainer does not log, naming where it is.
+void check_logged_probe_kind(const std::string& kind, const std::string& option);
+
 // The probe's trend over training as curves for plot_learning_curves: one group per run group
 // and candidate (not "recorded", the zero line), its `task` "<task> <method>" (one panel each),
 // each seed's probes as its points, then the d1 view's candidates, labelled "idm (D1)" (not for
