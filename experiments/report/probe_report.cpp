@@ -18,7 +18,6 @@
 #include "core/util/env_step_text.h"
 #include "core/util/text_table.h"
 #include "core/trainer/pseudo_action_probe.h"
-#include "experiments/report/transfer_report.h"
 
 namespace skipframe {
 
@@ -246,52 +245,46 @@ std::string probe_report_table(const std::vector<CurveGroup>& all_runs, std::vec
       check_logged_probe_kind(kind, "--probe-error");
     }
   }
-  if (from_files) check_probe_file_name(probe_file, "--probe-file");
   // Each seed's probes and scale, from train.csv and config.toml or from its probe file; from files,
-  // a group none of whose seeds has one is left out of the tables (named on stderr).
+  // a seed without one has none, and a group none of whose seeds has one is left out of the tables.
   std::vector<CurveGroup> runs;
   std::vector<std::vector<ProbeRows>> probes;
   std::vector<std::vector<std::string>> seed_scales;
   std::set<std::int64_t> file_steps;
-  for (const CurveGroup& group : all_runs) {
-    std::vector<std::int64_t> unprobed;
-    std::vector<ProbeRows> group_probes;
-    std::vector<std::string> group_scales;
-    for (const SeedCurve& seed : group.seeds) {
-      if (!from_files) {
-        group_probes.push_back(read_probe_rows(seed.source));
-        group_scales.push_back(logged_probe_scale(seed.source));
-        continue;
-      }
-      const std::filesystem::path file = std::filesystem::path(seed.source) / probe_file;
-      if (!std::filesystem::is_regular_file(file)) {
-        unprobed.push_back(seed.seed);
-        group_probes.emplace_back();
-        group_scales.emplace_back();
-        continue;
-      }
-      ProbeFile probe = read_probe_file(file);
-      check_probe_file_names_its_run(probe.header, file, group, seed);
-      group_probes.push_back(std::move(probe.rows));
-      group_scales.push_back(probe.header.scale);
-      file_steps.insert(probe.header.env_steps);
-    }
-    if (!unprobed.empty()) {
-      const bool none = unprobed.size() == group.seeds.size();
-      spdlog::warn("{} on {}: {} no {}, left out{}", group.label, group.task, seeds_have(unprobed), probe_file,
-                   none ? " of the tables" : "");
-      if (none) continue;
-    }
+  const auto keep = [&](const CurveGroup& group, std::vector<ProbeRows> group_probes,
+                        std::vector<std::string> group_scales) {
     runs.push_back(group);
     probes.push_back(std::move(group_probes));
     seed_scales.push_back(std::move(group_scales));
+  };
+  if (from_files) {
+    std::vector<std::vector<ProbeRows>> file_probes(all_runs.size());
+    std::vector<std::vector<std::string>> file_scales(all_runs.size());
+    for (std::size_t g = 0; g < all_runs.size(); ++g) {
+      file_probes[g].resize(all_runs[g].seeds.size());
+      file_scales[g].resize(all_runs[g].seeds.size());
+    }
+    const std::vector<std::size_t> probed_groups =
+        walk_probe_files(all_runs, probe_file, "--probe-file", [&](std::size_t g, std::size_t s, const auto& file) {
+          ProbeFile probe = read_probe_file(file);
+          file_probes[g][s] = std::move(probe.rows);
+          file_scales[g][s] = probe.header.scale;
+          file_steps.insert(probe.header.env_steps);
+          return probe.header;
+        });
+    for (const std::size_t g : probed_groups) keep(all_runs[g], std::move(file_probes[g]), std::move(file_scales[g]));
+    steps.assign(file_steps.begin(), file_steps.end());
+  } else {
+    for (const CurveGroup& group : all_runs) {
+      std::vector<ProbeRows> group_probes;
+      std::vector<std::string> group_scales;
+      for (const SeedCurve& seed : group.seeds) {
+        group_probes.push_back(read_probe_rows(seed.source));
+        group_scales.push_back(logged_probe_scale(seed.source));
+      }
+      keep(group, std::move(group_probes), std::move(group_scales));
+    }
   }
-  if (from_files && file_steps.empty()) {
-    usage_error("--probe-file {}: no run here has it; `skipframe probe --run DIR --samples 1024 --json > DIR/{}` makes "
-                "one from a run's checkpoint",
-                probe_file, probe_file);
-  }
-  if (from_files) steps.assign(file_steps.begin(), file_steps.end());
   // Which errors some run measured, and whether any logged the d1 view, in one pass over the probes.
   std::set<std::string> logged_kinds;
   bool any_d1 = false;

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "experiments/report/run_results.h"
-#include "experiments/report/transfer_report.h"
+#include "experiments/report/probe_file.h"
 
 namespace skipframe {
 
@@ -42,7 +42,7 @@ std::string probe_report_table(const std::vector<CurveGroup>& runs, std::vector<
 // A probe file of one checkpoint: its header (read_probe_header) and its candidates as ProbeRows,
 // its env step -> probe_<candidate>_<kind> and probe_d1_<candidate>_<kind> (null: NaN).
 struct ProbeFile {
-  ProbeTransfer header;
+  ProbeFileHeader header;
   ProbeRows rows;
 };
 // UsageError naming the file, key and value for an --every-evaluation file (many checkpoints'

@@ -37,16 +37,6 @@ double read_transfer_measure(const nlohmann::json& entry, const std::filesystem:
   return value.get<double>();
 }
 
-template <typename Value>
-Value read_header_field(const nlohmann::json& json, const std::filesystem::path& file, const char* key,
-                        bool (nlohmann::json::*is_type)() const noexcept, const char* type) {
-  if (!json.contains(key) || !(json[key].*is_type)()) {
-    usage_error("{}: {} = {}; allowed: {} (a file of `skipframe probe --run DIR --json`)", file.string(), key,
-                json.contains(key) ? json[key].dump() : "(missing)", type);
-  }
-  return json[key].get<Value>();
-}
-
 double mean_of(const std::vector<double>& values) {
   double total = 0.0;
   for (const double value : values) total += value;
@@ -128,7 +118,7 @@ struct GroupProbe {
   long long samples = 0, env_steps = 0;
 };
 
-void check_alike(const GroupProbe& first, const ProbeTransfer& file, const std::string& source,
+void check_alike(const GroupProbe& first, const ProbeFileHeader& file, const std::string& source,
                  const std::string& file_name, const CurveGroup& group) {
   const auto refuse = [&](const char* key, const std::string& a, const std::string& b) {
     usage_error("{} on {}: {}'s {} has {} {}, {}'s {}; probe every seed alike", group.label, group.task, first.source,
@@ -142,44 +132,6 @@ void check_alike(const GroupProbe& first, const ProbeTransfer& file, const std::
 
 }  // namespace
 
-void check_probe_file_names_its_run(const ProbeTransfer& file, const std::filesystem::path& path, const CurveGroup& group,
-                                    const SeedCurve& seed) {
-  const auto refuse = [&](const char* key, const std::string& says, const std::string& run) {
-    usage_error("{}: {} = {}, but it lies in a run of {} {}; a probe file belongs in the run it probed", path.string(),
-                key, says, key, run);
-  };
-  if (!file.task.empty() && file.task != group.task) refuse("task", file.task, group.task);
-  // A run with a swapped part is labelled "name[part=X]"; its file says the name.
-  const std::string method = group.method.substr(0, group.method.find('['));
-  if (!file.method.empty() && file.method != method) refuse("method", file.method, method);
-  if (file.seed >= 0 && file.seed != seed.seed) refuse("seed", std::to_string(file.seed), std::to_string(seed.seed));
-}
-
-std::string seeds_have(const std::vector<std::int64_t>& seeds) {
-  return fmt::format("seed{} {} ha{}", seeds.size() == 1 ? "" : "s", fmt::join(seeds, ", "),
-                     seeds.size() == 1 ? "s" : "ve");
-}
-
-void check_probe_file_name(const std::string& file_name, const std::string& option) {
-  if (file_name.empty() || std::filesystem::path(file_name).filename() != file_name) {
-    usage_error("{} {}: allowed: a file name (no folder), looked up in each run directory, such as probe-1024.json",
-                option, file_name.empty() ? "\"\"" : file_name);
-  }
-}
-
-ProbeTransfer read_probe_header(const nlohmann::json& json, const std::filesystem::path& file) {
-  ProbeTransfer result;
-  result.scale = read_header_field<std::string>(json, file, "scale", &nlohmann::json::is_string, "samples or d2");
-  result.samples =
-      read_header_field<long long>(json, file, "samples", &nlohmann::json::is_number_integer, "an integer");
-  result.env_steps =
-      read_header_field<long long>(json, file, "env_steps", &nlohmann::json::is_number_integer, "an integer");
-  if (json.contains("task") && json["task"].is_string()) result.task = json["task"].get<std::string>();
-  if (json.contains("method") && json["method"].is_string()) result.method = json["method"].get<std::string>();
-  if (json.contains("seed") && json["seed"].is_number_integer()) result.seed = json["seed"].get<long long>();
-  return result;
-}
-
 ProbeTransfer read_probe_transfer(const std::filesystem::path& file) {
   nlohmann::json json = read_json_object_file(file);
   if (!json.contains("transfer")) {
@@ -188,7 +140,8 @@ ProbeTransfer read_probe_transfer(const std::filesystem::path& file) {
         "(without --every-evaluation)",
         file.string());
   }
-  ProbeTransfer result = read_probe_header(json, file);
+  ProbeTransfer result;
+  result.header = read_probe_header(json, file);
   const nlohmann::json& transfer = json["transfer"];
   if (transfer.is_null()) return result;
   if (!transfer.is_object())
@@ -208,55 +161,53 @@ ProbeTransfer read_probe_transfer(const std::filesystem::path& file) {
 }
 
 std::string transfer_report_table(const std::vector<CurveGroup>& runs, const std::string& file_name, bool markdown) {
-  check_probe_file_name(file_name, "--transfer");
   std::vector<LabelSeeds> rows;
   std::string scale, scale_source;  // every file's, and the first file that had it
   std::set<long long> samples, env_steps;
   int files = 0;
-  for (const CurveGroup& group : runs) {
-    if (group.reference) continue;
-    std::map<std::string, std::vector<std::int64_t>> seeds_by_label;  // label -> the seeds that have it
-    std::map<std::string, std::size_t> row_of_label;
-    std::vector<std::int64_t> unprobed, probed;
-    GroupProbe first;
-    for (const SeedCurve& seed : group.seeds) {
-      const std::filesystem::path file = std::filesystem::path(seed.source) / file_name;
-      if (!std::filesystem::is_regular_file(file)) {
-        unprobed.push_back(seed.seed);
-        continue;
-      }
-      const ProbeTransfer transfer = read_probe_transfer(file);
-      check_probe_file_names_its_run(transfer, file, group, seed);
-      if (first.source.empty()) {
-        first = {seed.source, transfer.samples, transfer.env_steps};
-      } else {
-        check_alike(first, transfer, seed.source, file_name, group);
-      }
-      if (scale_source.empty()) {
-        scale = transfer.scale;
-        scale_source = seed.source;
-      } else if (transfer.scale != scale) {
-        usage_error("{}'s {} is in the {} scale, {}'s in the {} scale; probe them alike (probe --scale)", scale_source,
-                    file_name, scale, seed.source, transfer.scale);
-      }
-      samples.insert(transfer.samples);
-      env_steps.insert(transfer.env_steps);
-      ++files;
-      probed.push_back(seed.seed);
-      for (const auto& [label, measures] : transfer.labels) {
-        auto found = row_of_label.find(label);
-        if (found == row_of_label.end()) {
-          found = row_of_label.emplace(label, rows.size()).first;
-          rows.push_back({group.task, group.label, label, {}});
+  // Per group: the first seed's probe, the seeds with a file, and label -> its row and its seeds.
+  std::map<std::size_t, GroupProbe> first_of_group;
+  std::map<std::size_t, std::vector<std::int64_t>> probed_of_group;
+  std::map<std::size_t, std::map<std::string, std::pair<std::size_t, std::vector<std::int64_t>>>> labels_of_group;
+  const std::vector<std::size_t> probed_groups =
+      walk_probe_files(runs, file_name, "--transfer", [&](std::size_t g, std::size_t s, const std::filesystem::path& file) {
+        const CurveGroup& group = runs[g];
+        const SeedCurve& seed = group.seeds[s];
+        const ProbeTransfer transfer = read_probe_transfer(file);
+        const ProbeFileHeader& header = transfer.header;
+        const auto first = first_of_group.find(g);
+        if (first == first_of_group.end()) {
+          first_of_group[g] = {seed.source, header.samples, header.env_steps};
+        } else {
+          check_alike(first->second, header, seed.source, file_name, group);
         }
-        rows[found->second].seeds.push_back(measures);
-        seeds_by_label[label].push_back(seed.seed);
-      }
-    }
-    if (!unprobed.empty()) {
-      spdlog::warn("{} on {}: {} no {}, left out", group.label, group.task, seeds_have(unprobed), file_name);
-    }
-    for (const auto& [label, seeds] : seeds_by_label) {
+        if (scale_source.empty()) {
+          scale = header.scale;
+          scale_source = seed.source;
+        } else if (header.scale != scale) {
+          usage_error("{}'s {} is in the {} scale, {}'s in the {} scale; probe them alike (probe --scale)",
+                      scale_source, file_name, scale, seed.source, header.scale);
+        }
+        samples.insert(header.samples);
+        env_steps.insert(header.env_steps);
+        ++files;
+        probed_of_group[g].push_back(seed.seed);
+        auto& labels = labels_of_group[g];
+        for (const auto& [label, measures] : transfer.labels) {
+          auto found = labels.find(label);
+          if (found == labels.end()) {
+            found = labels.emplace(label, std::make_pair(rows.size(), std::vector<std::int64_t>{})).first;
+            rows.push_back({group.task, group.label, label, {}});
+          }
+          rows[found->second.first].seeds.push_back(measures);
+          found->second.second.push_back(seed.seed);
+        }
+        return header;
+      });
+  for (const std::size_t g : probed_groups) {
+    const std::vector<std::int64_t>& probed = probed_of_group[g];
+    for (const auto& [label, row_and_seeds] : labels_of_group[g]) {
+      const std::vector<std::int64_t>& seeds = row_and_seeds.second;
       if (seeds.size() == probed.size()) continue;
       std::vector<std::int64_t> without;
       for (const std::int64_t s : probed) {
@@ -265,14 +216,8 @@ std::string transfer_report_table(const std::vector<CurveGroup>& runs, const std
       spdlog::warn(
           "{} on {}: the {} of {} no transfer of {} (probed with --no-best, or by a binary without it), "
           "left out of its row",
-          group.label, group.task, file_name, seeds_have(without), label);
+          runs[g].label, runs[g].task, file_name, seeds_have(without), label);
     }
-  }
-  if (files == 0) {
-    usage_error(
-        "no run here has {}; `skipframe probe --run DIR --samples 1024 --json > DIR/{}` makes one from a "
-        "run's checkpoint",
-        file_name, file_name);
   }
   if (rows.empty()) return fmt::format("no label to transfer in the {} files read (agents without an IDM)\n", files);
   const std::vector<std::string> header = {

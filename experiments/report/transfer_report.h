@@ -7,11 +7,12 @@
 // held windows leave to the switching windows, (D2 - held) / (D2 - D1): of the means where
 // D1 < held < D2 there, with the seeds' own shares beside it. One table in states (each coordinate
 // in the D2 view's scale), one in actions (docs/probe.md, "From D1 to D2").
-#include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "experiments/report/probe_file.h"
 #include "experiments/report/run_results.h"
 
 namespace skipframe {
@@ -25,35 +26,15 @@ struct TransferMeasures {
 
 // A probe file of one checkpoint: what it probed, and its `transfer` label by label.
 struct ProbeTransfer {
-  std::string scale;
-  long long samples = 0;
-  long long env_steps = 0;
-  std::string task, method;  // empty where the file does not say (then not checked against the run)
-  long long seed = -1;       // -1 where the file does not say
+  ProbeFileHeader header;
   std::vector<std::pair<std::string, TransferMeasures>> labels;  // sorted by label name
 };
 
 // Reads `file`. UsageError naming the file, the key and its value when it is not a probe file of
-// one checkpoint (`transfer`, `scale`, `samples` or `env_steps` missing or of the wrong type) or a
-// measure is not a finite number >= 0. A `transfer` of null (no label to transfer: agents without
-// an IDM, or `probe --no-best`) gives no labels.
+// one checkpoint (`transfer` missing, or a header field: read_probe_header) or a measure is not a
+// finite number >= 0. A `transfer` of null (no label to transfer: agents without an IDM, or
+// `probe --no-best`) gives no labels.
 ProbeTransfer read_probe_transfer(const std::filesystem::path& file);
-
-// The header alone of a probe file's JSON (`scale`, `samples`, `env_steps`, and `task`, `method`,
-// `seed` where it says them), no labels; UsageError as read_probe_transfer for a missing field.
-ProbeTransfer read_probe_header(const nlohmann::json& json, const std::filesystem::path& file);
-
-// "seed 3 has" or "seeds 1, 2 have", for the messages about probe files.
-std::string seeds_have(const std::vector<std::int64_t>& seeds);
-
-// UsageError, naming `option`, unless `file_name` is a file name with no folder in it (a path would
-// read one file for every seed).
-void check_probe_file_name(const std::string& file_name, const std::string& option);
-
-// UsageError when the probe file at `path` names another task, method or seed than the run `seed`
-// of `group` it lies in: a file copied from another run would be counted as this one's seed.
-void check_probe_file_names_its_run(const ProbeTransfer& file, const std::filesystem::path& path, const CurveGroup& group,
-                                    const SeedCurve& seed);
 
 // The two tables. `file_name` is a file name (no folder) looked up in each seed's run directory.
 // Seeds without it, or without a label their group's other seeds have, are named on stderr (a

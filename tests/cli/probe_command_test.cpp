@@ -133,7 +133,7 @@ TEST(ProbeCommand, SacIdmRunGivesEveryCandidate) {
   EXPECT_EQ(run_skipframe("report " + dir + " --transfer probe-64.json --at 600").exit_status, 2);
   const auto missing = run_skipframe("report " + dir + " --transfer probe-1024.json");
   EXPECT_EQ(missing.exit_status, 2);
-  EXPECT_NE(missing.err.find("no run here has probe-1024.json"), std::string::npos) << missing.err;
+  EXPECT_NE(missing.err.find("--transfer probe-1024.json: no run here has it"), std::string::npos) << missing.err;
 
   // report --probe --probe-file reads the probe file kept in the run: without --at, at its env step.
   const auto from_file = run_skipframe("report " + dir + " --probe --probe-file probe-64.json --probe-error "

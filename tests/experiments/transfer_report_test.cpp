@@ -164,7 +164,8 @@ TEST(TransferReport, RefusesWhatCannotBeReadNamingIt) {
   write_run(none, "sac_idm", 1);
   EXPECT_NE(testing::usage_error_message([&] {
               transfer_report_table(runs_in(none), "probe.json", false);
-            }).find("no run here has probe.json; `skipframe probe --run DIR --samples 1024 --json > DIR/probe.json`"),
+            }).find("--transfer probe.json: no run here has it; `skipframe probe --run DIR --samples 1024 --json > "
+                    "DIR/probe.json`"),
             std::string::npos);
   // A name with a folder would read one file for every seed.
   for (const std::string name : {"../probe.json", "/tmp/probe.json", "sub/probe.json", ""}) {
