@@ -118,6 +118,15 @@ struct GroupProbe {
   long long samples = 0, env_steps = 0;
 };
 
+// What one group's files gave: the first seed's probe (the others must match it), the seeds with a
+// file, and each label's row and the seeds that have it.
+struct GroupFiles {
+  GroupProbe first;  // source empty until the group's first file
+  std::vector<std::int64_t> probed;
+  std::map<std::string, std::size_t> row_of_label;
+  std::map<std::string, std::vector<std::int64_t>> seeds_of_label;
+};
+
 void check_alike(const GroupProbe& first, const ProbeFileHeader& file, const std::string& source,
                  const std::string& file_name, const CurveGroup& group) {
   const auto refuse = [&](const char* key, const std::string& a, const std::string& b) {
@@ -165,21 +174,18 @@ std::string transfer_report_table(const std::vector<CurveGroup>& runs, const std
   std::string scale, scale_source;  // every file's, and the first file that had it
   std::set<long long> samples, env_steps;
   int files = 0;
-  // Per group: the first seed's probe, the seeds with a file, and label -> its row and its seeds.
-  std::map<std::size_t, GroupProbe> first_of_group;
-  std::map<std::size_t, std::vector<std::int64_t>> probed_of_group;
-  std::map<std::size_t, std::map<std::string, std::pair<std::size_t, std::vector<std::int64_t>>>> labels_of_group;
+  std::vector<GroupFiles> groups(runs.size());
   const std::vector<std::size_t> probed_groups =
       walk_probe_files(runs, file_name, "--transfer", [&](std::size_t g, std::size_t s, const std::filesystem::path& file) {
         const CurveGroup& group = runs[g];
         const SeedCurve& seed = group.seeds[s];
+        GroupFiles& files_of_group = groups[g];
         const ProbeTransfer transfer = read_probe_transfer(file);
         const ProbeFileHeader& header = transfer.header;
-        const auto first = first_of_group.find(g);
-        if (first == first_of_group.end()) {
-          first_of_group[g] = {seed.source, header.samples, header.env_steps};
+        if (files_of_group.first.source.empty()) {
+          files_of_group.first = {seed.source, header.samples, header.env_steps};
         } else {
-          check_alike(first->second, header, seed.source, file_name, group);
+          check_alike(files_of_group.first, header, seed.source, file_name, group);
         }
         if (scale_source.empty()) {
           scale = header.scale;
@@ -191,23 +197,21 @@ std::string transfer_report_table(const std::vector<CurveGroup>& runs, const std
         samples.insert(header.samples);
         env_steps.insert(header.env_steps);
         ++files;
-        probed_of_group[g].push_back(seed.seed);
-        auto& labels = labels_of_group[g];
+        files_of_group.probed.push_back(seed.seed);
         for (const auto& [label, measures] : transfer.labels) {
-          auto found = labels.find(label);
-          if (found == labels.end()) {
-            found = labels.emplace(label, std::make_pair(rows.size(), std::vector<std::int64_t>{})).first;
+          auto found = files_of_group.row_of_label.find(label);
+          if (found == files_of_group.row_of_label.end()) {
+            found = files_of_group.row_of_label.emplace(label, rows.size()).first;
             rows.push_back({group.task, group.label, label, {}});
           }
-          rows[found->second.first].seeds.push_back(measures);
-          found->second.second.push_back(seed.seed);
+          rows[found->second].seeds.push_back(measures);
+          files_of_group.seeds_of_label[label].push_back(seed.seed);
         }
         return header;
       });
   for (const std::size_t g : probed_groups) {
-    const std::vector<std::int64_t>& probed = probed_of_group[g];
-    for (const auto& [label, row_and_seeds] : labels_of_group[g]) {
-      const std::vector<std::int64_t>& seeds = row_and_seeds.second;
+    const std::vector<std::int64_t>& probed = groups[g].probed;
+    for (const auto& [label, seeds] : groups[g].seeds_of_label) {
       if (seeds.size() == probed.size()) continue;
       std::vector<std::int64_t> without;
       for (const std::int64_t s : probed) {
